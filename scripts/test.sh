@@ -19,8 +19,10 @@ fi
 step "Rust core tests"
 cargo test -p crashrecon-core --release || exit 1
 
-step "Python tests (unit, API, browser end-to-end)"
-python3 -m pytest -q -rs tests/python tests/e2e
+step "Python tests (unit, API, browser end-to-end, full RICSAC validation tracking)"
+# the optimizer tables of the RICSAC report (3a fitted, 3b blind; about 2 minutes) are
+# tracked too: CI fails if a blind speed error regresses (issue 7)
+CRASHRECON_VALIDATION_FULL=1 python3 -m pytest -q -rs tests/python tests/e2e
 rc=$?
 # pytest exit code 5 means "no tests collected"; it must not fail CI on its own
 if [ "$rc" -ne 0 ] && [ "$rc" -ne 5 ]; then exit "$rc"; fi

@@ -260,7 +260,7 @@ def reconstruct_command(
     seed: int = typer.Option(0, "--seed", help="Random seed: a run is deterministic for its seed."),
     max_evals: int = typer.Option(3000, "--max-evals", help="Simulation budget of the global search."),
     restarts: int = typer.Option(2, "--restarts", help="CMA-ES restarts after a run that ends above the threshold."),
-    extend: float = typer.Option(4.0, "--extend", help="While the fit misses the evidence, restart up to this many times the budget (1: never)."),
+    extend: float = typer.Option(12.0, "--extend", help="While the fit misses the evidence, restart up to this many times the budget (1: never)."),
     polish: str = typer.Option("least-squares", "--polish", help="Local polish: least-squares, nelder-mead, cma or none."),
     no_colm: bool = typer.Option(False, "--no-colm", help="Do not seed the speeds with the momentum windows."),
     threads: Optional[int] = typer.Option(None, "--threads", help="Engine threads (default: all cores)."),

@@ -11,7 +11,8 @@
    inputs, and Vossou & Koulocheris' published PIM errors, beside.
 4. **Speeds from the separation velocities, blind** — the impact speeds that make the
    engine's impulse step reproduce the measured separation velocities and yaw rates (least
-   squares; ε and μ fitted with them, same bounds for every test), against the measured
+   squares; ε, μ and the impulse-point offset from Table 2's rule point fitted with them,
+   same bounds for every test), against the measured
    speeds; plain COLM on the same separation velocities and headings beside. 95 % intervals
    of both by first-order propagation of the input uncertainties in
    :class:`~crashrecon.validation.settings.SpeedFitSettings`.
@@ -217,14 +218,18 @@ def _colm(test: RicsacTest, headings: tuple[float, float], vf: list[np.ndarray],
 
 def _fit_speeds(test: RicsacTest, layout: Layout, vf: list[np.ndarray], free: tuple[bool, bool],
                 settings: Settings) -> tuple[np.ndarray, np.ndarray, Any]:
-    """Least-squares impact speeds (and ε, μ) from the separation state (module doc)."""
+    """Least-squares impact speeds, impulse-point offset, ε and μ from the separation state
+    (module doc). ``x`` = [free speeds…, point offset x, y, ε, μ]; the speeds come first."""
     sf = settings.speed_fit
     idx = [k for k in range(2) if free[k]]
+    n = len(idx)
+    b = sf.point_offset_bound
 
     def residual(x: np.ndarray) -> np.ndarray:
         speeds = np.zeros(2)
-        speeds[idx] = x[: len(idx)]
-        lay = Layout(layout.frame, layout.poses, layout.courses, tuple(speeds), layout.point, layout.tangent_deg,
+        speeds[idx] = x[:n]
+        point = (layout.point[0] + float(x[n]), layout.point[1] + float(x[n + 1]))
+        lay = Layout(layout.frame, layout.poses, layout.courses, tuple(speeds), point, layout.tangent_deg,
                      layout.centroid_gap, layout.placed)
         sim = separation_state(test, lay, float(x[-2]), float(x[-1]), settings)["separation"]
         res = []
@@ -234,16 +239,17 @@ def _fit_speeds(test: RicsacTest, layout: Layout, vf: list[np.ndarray], free: tu
             res += [d[0] / sf.sigma_velocity, d[1] / sf.sigma_velocity, d[2] / sf.sigma_yaw_rate]
         return np.array(res)
 
-    lo = [sf.speed_bounds[0]] * len(idx) + [sf.restitution_bounds[0], sf.friction_bounds[0]]
-    hi = [sf.speed_bounds[1]] * len(idx) + [sf.restitution_bounds[1], sf.friction_bounds[1]]
+    # a zero bound fixes the point (least_squares needs lower < upper)
+    lo = [sf.speed_bounds[0]] * n + [-b, -b] + [sf.restitution_bounds[0], sf.friction_bounds[0]]
+    hi = [sf.speed_bounds[1]] * n + [b + 1e-9, b + 1e-9] + [sf.restitution_bounds[1], sf.friction_bounds[1]]
     best = None
     for s0 in sf.start_speeds:
-        x0 = np.array([s0] * len(idx) + [sf.start_restitution, sf.start_friction])
+        x0 = np.array([s0] * n + [0.0, 0.0, sf.start_restitution, sf.start_friction])
         fit = least_squares(residual, x0, bounds=(lo, hi), diff_step=1e-3, x_scale="jac", max_nfev=400)
         if best is None or fit.cost < best.cost - 1e-12:
             best = fit
     speeds = np.zeros(2)
-    speeds[idx] = best.x[: len(idx)]
+    speeds[idx] = best.x[:n]
     return speeds, best.x, best
 
 
@@ -277,6 +283,7 @@ def speed_table(tests: list[RicsacTest], settings: Settings) -> dict[str, Any]:
                 "colm": float(colm[k]), "colm_error_pct": 100.0 * (colm[k] - mk) / mk,
                 "colm_interval": [float(colm[k] - 1.96 * sig_colm[k]), float(colm[k] + 1.96 * sig_colm[k])],
                 "fitted_restitution": float(xbest[-2]), "fitted_friction": float(xbest[-1]),
+                "fitted_point_offset": [float(xbest[-4]), float(xbest[-3])],
                 "fit_rms_normalised": float(math.sqrt(2.0 * fit.cost / len(fit.fun))),
                 "approach_angle_deg": float(abs(math.remainder(headings[0] - headings[1], 360.0))),
             })

@@ -161,8 +161,8 @@ def _settings_section(rep: dict[str, Any]) -> str:
         f"and a truncated-normal prior on each rolling resistance (SD {_f(b['drag_prior_sd'], 2)}) centred on the median of the values fitted in 3a "
         "for the *other* tests (leave one out). A car standing still at impact is known to stand (RICSAC 3's Pinto).",
         f"- **Table 4**: speeds ∈ [{_f(sf['speed_bounds'][0], 1)}, {_f(sf['speed_bounds'][1], 1)}] m/s, ε ∈ [{_f(sf['restitution_bounds'][0], 2)}, "
-        f"{_f(sf['restitution_bounds'][1], 2)}], μ ∈ [{_f(sf['friction_bounds'][0], 2)}, {_f(sf['friction_bounds'][1], 2)}], least squares from "
-        f"{len(sf['start_speeds'])} starts; 95 % intervals (±1.96 σ, first order) from σ = {_f(sf['sigma_velocity'], 2)} m/s per separation velocity "
+        f"{_f(sf['restitution_bounds'][1], 2)}], μ ∈ [{_f(sf['friction_bounds'][0], 2)}, {_f(sf['friction_bounds'][1], 2)}], impulse point ± "
+        f"{_f(sf['point_offset_bound'], 2)} m per axis around the rule point, least squares from {len(sf['start_speeds'])} starts; 95 % intervals (±1.96 σ, first order) from σ = {_f(sf['sigma_velocity'], 2)} m/s per separation velocity "
         f"component, {_f(sf['sigma_yaw_rate'], 2)} rad/s per yaw rate and {_f(sf['sigma_heading_deg'], 1)}° per pre-impact heading, for both methods.",
     ]
     return "\n".join(lines) + "\n"
@@ -332,7 +332,8 @@ def _table4(t: dict[str, Any]) -> str:
     c = t["speeds"]
     out = ["## Table 4 — impact speeds from the separation velocities, blind\n",
            "From the measured separation velocities and yaw rates and the pre-impact headings only: the engine's impulse "
-           "step (same point and plane rule as Table 2, tires until separation) fitted by least squares (speeds, ε, μ); "
+           "step (plane rule of Table 2, tires until separation) fitted by least squares (speeds, ε, μ, and the impulse "
+           "point within ±0.3 m of Table 2's rule point, so that the yaw rates place the impulse line); "
            "plain COLM (linear momentum) on the same separation velocities beside. A car standing still at impact is "
            "known to stand. Intervals: 95 %, first order (settings). Approach = angle between the two headings; near 0° "
            "or 180° the momentum balance is ill-conditioned.\n"]
@@ -341,9 +342,10 @@ def _table4(t: dict[str, Any]) -> str:
         rows.append([_vehicle_label(r), _f(r["approach_angle_deg"], 0), _f(r["measured"], 2), _f(r["engine"], 2),
                      f"[{_f(r['engine_interval'][0], 1)}, {_f(r['engine_interval'][1], 1)}]", _f(r["engine_error_pct"], 1, True),
                      _f(r["colm"], 2), f"[{_f(r['colm_interval'][0], 1)}, {_f(r['colm_interval'][1], 1)}]", _f(r["colm_error_pct"], 1, True),
-                     f"{_f(r['fitted_restitution'], 2)} / {_f(r['fitted_friction'], 2)}", _f(r["fit_rms_normalised"], 2)])
+                     f"{_f(r['fitted_restitution'], 2)} / {_f(r['fitted_friction'], 2)}",
+                     f"{_f(r['fitted_point_offset'][0], 2)}, {_f(r['fitted_point_offset'][1], 2)}", _f(r["fit_rms_normalised"], 2)])
     out.append(_table(["vehicle", "approach °", "measured m/s", "engine m/s", "95 %", "error %", "COLM m/s", "95 %", "error %",
-                       "fitted ε / μ", "rms residual (σ)"], rows))
+                       "fitted ε / μ", "point offset m", "rms residual (σ)"], rows))
     out.append(_table(["summary", "mean", "SD", "mean |e|", "max |e| (n)"], [
         ["engine, tests in statistics, %"] + _stat_cells(c["summary"]["engine_error_pct"]),
         ["COLM, tests in statistics, %"] + _stat_cells(c["summary"]["colm_error_pct"]),

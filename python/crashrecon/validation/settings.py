@@ -67,6 +67,11 @@ class SpeedFitSettings:
     start_speeds: tuple[float, ...] = (5.0, 12.0, 20.0)
     start_restitution: float = 0.1
     start_friction: float = 0.8
+    #: Bound of the impulse-point offset from the crush-centroid rule point (Table 2), m,
+    #: each axis, fitted with the speeds so that the yaw rates place the impulse line: the
+    #: same ±0.3 m as the blind search (``BlindSettings.point_offset_bound``, methods.md
+    #: §4.3). 0 keeps the rule point (mean |error| 10.6 %, max 31.4 % on this data).
+    point_offset_bound: float = 0.3
     #: Uncertainty of the inputs, used for the 95 % intervals of both methods (first-order
     #: propagation): separation velocity components, separation yaw rates, pre-impact
     #: headings. Our estimates, of the order of the momentum floor of Table 1.
@@ -102,6 +107,10 @@ class BlindSettings:
     #: depend on the thread count).
     budget: int = 3000
     restarts: int = 2
+    #: While a fit misses the rest poses, restarts continue up to this many times the budget
+    #: (the library default is 12; 4 keeps the suite within minutes: on these tests the
+    #: misses come from the model and the data, not from the search).
+    extend: float = 4.0
     seed: int = 20261212
     threads: int | None = None
 

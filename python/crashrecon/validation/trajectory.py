@@ -261,7 +261,7 @@ def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_pri
     d0 = drag_prior if drag_prior is not None else f.post_impact_rolling_resistance or 0.05
     spec = _base_spec(test, layout, settings, restitution=f.restitution, friction=f.friction, drag=(d0, d0))
     fit = reconstruct(spec, evidence=_evidence(test), free=_free(layout, settings, speeds=speeds, drag_prior=drag_prior),
-                      seed=b.seed, max_evals=b.budget, restarts=b.restarts, threads=b.threads)
+                      seed=b.seed, max_evals=b.budget, restarts=b.restarts, extend=b.extend, threads=b.threads)
     values = fit.values
     result = fit.result
     errs = rest_errors(test, layout, result.rest_poses, result.history)
