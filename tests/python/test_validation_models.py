@@ -187,6 +187,32 @@ def test_pim_equals_the_engine_where_the_models_coincide():
         assert np.allclose(eng[0], r.v1, atol=1e-9) and np.allclose(eng[1], r.v2, atol=1e-9)
 
 
+def test_table4_fit_recovers_speeds_and_impulse_point_of_an_engine_made_separation():
+    # separation velocities made by the engine itself (RICSAC 6 layout, impulse point moved
+    # 0.2 m / -0.15 m from the rule point, known ε, μ, speeds): the blind Table 4 fit must
+    # find the speeds again, and the impulse line (the yaw rates fix the line, not the point
+    # along it)
+    from crashrecon.validation.impulse_tables import _fit_speeds, separation_state
+    from crashrecon.validation.scenario import Layout, impulse_layout
+    from crashrecon.validation.settings import DEFAULT
+
+    t = _test(6)
+    layout = impulse_layout(t)
+    speeds, offset, eps, mu = (9.0, 11.0), (0.2, -0.15), 0.15, 0.4
+    point = (layout.point[0] + offset[0], layout.point[1] + offset[1])
+    truth = Layout(layout.frame, layout.poses, layout.courses, speeds, point, layout.tangent_deg,
+                   layout.centroid_gap, layout.placed)
+    made = separation_state(t, truth, eps, mu, DEFAULT)
+    vf = made["separation"]
+    fitted, x, fit = _fit_speeds(t, layout, vf, (True, True), DEFAULT)
+    assert np.allclose(fitted, speeds, rtol=2e-3)
+    impulse = np.asarray(made["impact"]["impulse"], dtype=float)
+    unit = impulse / np.hypot(*impulse)
+    gap = np.asarray(x[2:4]) - np.asarray(offset)
+    assert abs(gap[0] * unit[1] - gap[1] * unit[0]) < 0.01  # fitted point on the true impulse line
+    assert math.sqrt(2.0 * fit.cost / len(fit.fun)) < 1e-2
+
+
 # --- statistics and tracking -----------------------------------------------------------------------
 
 

@@ -405,7 +405,6 @@ def reconstruct(
     max_hypotheses: int = 4,
     race_share: float = 0.4,
     extend: float = 12.0,
-    extend_above: float = 1.0,
     target: float | None = 1e-3,
     progress: bool | Callable[[TracePoint], None] = False,
 ) -> ReconstructionResult:
@@ -417,8 +416,8 @@ def reconstruct(
     budget. ``max_evals`` bounds the CMA-ES simulations, ``polish_evals`` the polish.
     ``max_hypotheses``: how many COLM rotation hypotheses race in the speeds-held search,
     which may use ``race_share`` of ``max_evals``. ``extend``: while the best fit misses the
-    evidence (RMS of the terms above ``extend_above`` tolerances, default one) after
-    ``max_evals``, further restarts run up to ``extend × max_evals`` simulations (1: never).
+    evidence (RMS of the terms above one tolerance) after ``max_evals``, further restarts
+    run up to ``extend × max_evals`` simulations (1: never).
     ``progress``: show a rich progress bar on stderr, or a callable receiving each
     :class:`~crashrecon.reconstruct.optimizer.TracePoint`.
     """
@@ -607,7 +606,7 @@ def reconstruct(
             # more restarts, anywhere in the bounds or from the other hypotheses, up to
             # `extend` times the budget
             round_ = 0
-            while extend > 1 and tracker.best > (extend_above * objective.c) ** 2 and used < extend * max_evals - 10:
+            while extend > 1 and tracker.best > objective.c ** 2 and used < extend * max_evals - 10:
                 round_ += 1
                 start = restart_sampler(np.random.default_rng(seed + 100 + round_))
                 more = minimize(tracker, lower, upper, start, stds=np.full(n, 0.25), seed=seed + 100 + round_,

@@ -333,7 +333,7 @@ def _table4(t: dict[str, Any]) -> str:
     out = ["## Table 4 — impact speeds from the separation velocities, blind\n",
            "From the measured separation velocities and yaw rates and the pre-impact headings only: the engine's impulse "
            "step (plane rule of Table 2, tires until separation) fitted by least squares (speeds, ε, μ, and the impulse "
-           "point within ±0.3 m of Table 2's rule point, so that the yaw rates place the impulse line); "
+           "point near Table 2's rule point, bounds in the rules above, so that the yaw rates place the impulse line); "
            "plain COLM (linear momentum) on the same separation velocities beside. A car standing still at impact is "
            "known to stand. Intervals: 95 %, first order (settings). Approach = angle between the two headings; near 0° "
            "or 180° the momentum balance is ill-conditioned.\n"]

@@ -70,7 +70,7 @@ class SpeedFitSettings:
     #: Bound of the impulse-point offset from the crush-centroid rule point (Table 2), m,
     #: each axis, fitted with the speeds so that the yaw rates place the impulse line: the
     #: same ±0.3 m as the blind search (``BlindSettings.point_offset_bound``, methods.md
-    #: §4.3). 0 keeps the rule point (mean |error| 10.6 %, max 31.4 % on this data).
+    #: §4.3). 0 keeps the rule point.
     point_offset_bound: float = 0.3
     #: Uncertainty of the inputs, used for the 95 % intervals of both methods (first-order
     #: propagation): separation velocity components, separation yaw rates, pre-impact
