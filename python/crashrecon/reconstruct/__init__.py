@@ -389,6 +389,16 @@ def _merge(phases: list[Any]) -> OptimizeResult:
     )
 
 
+#: Initial step (fraction of each bound's range) of the extension rounds that restart at the
+#: best point so far.
+LOCAL_RESTART_STEP = 0.05
+
+
+def _phase_best(phase: Any) -> float:
+    """Best value of a search phase (a race keeps one value per hypothesis)."""
+    return float(np.min(phase.f))
+
+
 def reconstruct(
     case_or_spec: Any,
     *,
@@ -604,12 +614,19 @@ def reconstruct(
             used += opt.evaluations
             # step 2c: the evidence is still missed (RMS of the terms above one tolerance):
             # more restarts, anywhere in the bounds or from the other hypotheses, up to
-            # `extend` times the budget
+            # `extend` times the budget; every third round searches close around the best
+            # point so far (a narrow basin next to it is found from there, not from afar)
             round_ = 0
             while extend > 1 and tracker.best > objective.c ** 2 and used < extend * max_evals - 10:
                 round_ += 1
-                start = restart_sampler(np.random.default_rng(seed + 100 + round_))
-                more = minimize(tracker, lower, upper, start, stds=np.full(n, 0.25), seed=seed + 100 + round_,
+                if round_ % 3 == 0:
+                    start = min(phases, key=_phase_best)
+                    start = np.asarray(start.x if np.ndim(start.x) == 1 else start.x[int(np.argmin(start.f))], float)
+                    step = LOCAL_RESTART_STEP
+                else:
+                    start = restart_sampler(np.random.default_rng(seed + 100 + round_))
+                    step = 0.25
+                more = minimize(tracker, lower, upper, start, stds=np.full(n, step), seed=seed + 100 + round_,
                                 max_evals=min(max_evals, int(extend * max_evals) - used), restarts=restarts,
                                 popsize=popsize, target=j_target, restart_above=restart_above, polish=local_polish,
                                 polish_evals=polish_evals, restart_sampler=restart_sampler,
