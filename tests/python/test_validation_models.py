@@ -213,6 +213,101 @@ def test_table4_fit_recovers_speeds_and_impulse_point_of_an_engine_made_separati
     assert math.sqrt(2.0 * fit.cost / len(fit.fun)) < 1e-2
 
 
+# --- Tables 3c and 3d: what limits the blind speeds ----------------------------------------------
+
+
+def test_spinning_car_with_locked_wheels_turns_exactly_the_coulomb_minimum():
+    # a car with its CG midway between equal-track axles, spinning in place with every wheel
+    # locked: each tire gives μ F_z at the same lever r, so the yaw rate falls linearly and the
+    # turn is I ω² / (2 μ m g r), the bound of limits.coulomb_min_rotation_deg; free-rolling
+    # wheels give less yaw moment, so such a car turns farther
+    from crashrecon import engine
+    from crashrecon.validation.limits import coulomb_min_rotation_deg
+
+    vehicle = {"mass": 1400.0, "yaw_inertia": 2200.0, "cg_to_front_axle": 1.3, "wheelbase": 2.6,
+               "track_front": 1.5, "track_rear": 1.5, "cg_height": 0.5,
+               "outline": {"rectangle": {"length": 4.4, "width": 1.8, "front_overhang": 0.9}},
+               "initial": {"x": 0.0, "y": 0.0, "heading": 0.0, "speed": 0.0, "yaw_rate": 3.0}}
+    mu = 0.8
+    bound = coulomb_min_rotation_deg(vehicle, 3.0, mu)
+    locked = {**vehicle, "inputs": {"brake": [{"at": [0.0], "value": [1.0]}]}}
+    turn = {}
+    for name, v in (("locked", locked), ("free", vehicle)):
+        r = engine.simulate({"vehicles": [v], "road": {"mu": mu}, "options": {"t_max": 20.0, "dt": 0.0005}})
+        assert r.status == "at_rest"
+        turn[name] = math.degrees(r.rest_poses[0][2])
+    assert turn["locked"] == pytest.approx(bound, rel=0.02)
+    assert turn["free"] > bound
+
+
+def _with_engine_rests(t, values):
+    """A copy of test ``t`` whose measured rests are the engine's rests with ``values`` set."""
+    import copy
+
+    from crashrecon import engine
+    from crashrecon.reconstruct.objective import set_spec_path
+    from crashrecon.validation.scenario import trajectory_layout
+    from crashrecon.validation.settings import DEFAULT
+    from crashrecon.validation.trajectory import _base_spec
+
+    layout = trajectory_layout(t)
+    spec = _base_spec(t, layout, DEFAULT, restitution=0.1, friction=1.0, drag=(0.05, 0.05))
+    for path, value in values.items():
+        set_spec_path(spec, path, value)
+    rests = engine.simulate(spec).rest_poses
+    raw = copy.deepcopy(t.raw)
+    for i, role in enumerate(("v1", "v2")):
+        x, y, h = iso_to_day(rests[i][0], rests[i][1], math.degrees(rests[i][2]))
+        rest = raw["day2004"][role]["rest"]
+        rest["x"]["value"], rest["y"]["value"], rest["heading"]["value"] = x, y, h
+    return parse_test(raw, "engine-made rests")
+
+
+def test_speed_profile_of_engine_made_rests_is_smallest_at_the_true_speeds():
+    # rest poses made by the engine at the measured speeds (RICSAC 6 layout, known ε, μ,
+    # drag): the 3c profile must fit them at k = 1 and fit k = 0.8 and 1.2 clearly worse
+    # (δ_T 0.0 % against 7.5 % and 8.4 % when this was written)
+    import dataclasses
+
+    from crashrecon.validation.limits import speed_profile_table
+    from crashrecon.validation.settings import DEFAULT
+
+    t = _with_engine_rests(_test(6), {"impacts[0].restitution": 0.15, "impacts[0].friction": 0.8,
+                                      "vehicles[0].rolling_resistance": 0.08, "vehicles[1].rolling_resistance": 0.12})
+    settings = dataclasses.replace(DEFAULT, limits=dataclasses.replace(DEFAULT.limits, profile_factors=(0.8, 1.0, 1.2)))
+    prof = speed_profile_table([t], settings)["tests"][0]
+    by_k = {p["k"]: p["delta_T"] for p in prof["points"]}
+    assert prof["k_best"] == 1.0 and prof["implied_error_pct"] == 0.0
+    assert by_k[1.0] < 0.005
+    assert min(by_k[0.8], by_k[1.2]) > 4 * by_k[1.0]
+
+
+def test_runout_from_engine_made_separation_reproduces_the_engine_rests():
+    # Table 3d's start (impact pose, measured separation velocity, no impulse): with the
+    # separation state replaced by a state the engine itself ran out from, the rule run-out
+    # must land on the rests the engine made from that state
+    import copy
+
+    from crashrecon import engine
+    from crashrecon.validation.limits import _runout_spec
+    from crashrecon.validation.settings import DEFAULT
+
+    t = _test(6)
+    spec = _runout_spec(t, DEFAULT, (0.07, 0.07))
+    rests = engine.simulate(spec).rest_poses
+    raw = copy.deepcopy(t.raw)
+    for i, role in enumerate(("v1", "v2")):
+        x, y, h = iso_to_day(rests[i][0], rests[i][1], math.degrees(rests[i][2]))
+        rest = raw["day2004"][role]["rest"]
+        rest["x"]["value"], rest["y"]["value"], rest["heading"]["value"] = x, y, h
+    made = parse_test(raw, "engine-made rests")
+    from crashrecon.validation.limits import runout_table
+
+    table = runout_table([made], DEFAULT, 0.07, fit=False)
+    for row in table["rule_rows"]:
+        assert row["range_pct"] < 1e-6 and abs(row["heading_deg"]) < 1e-6
+
+
 # --- statistics and tracking -----------------------------------------------------------------------
 
 

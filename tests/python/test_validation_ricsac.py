@@ -39,7 +39,7 @@ def test_quick_validation_does_not_regress(tmp_path):
     assert result.exit_code == 0, result.output
     rep = json.loads((tmp_path / "ricsac.json").read_text(encoding="utf-8"))
     md = (tmp_path / "ricsac.md").read_text(encoding="utf-8")
-    for heading in ("## Table 1", "## Table 2", "## Table 3", "## Table 4", "## Table 5"):
+    for heading in ("## Table 1", "## Table 2", "## Table 3", "### 3d", "## Table 4", "## Table 5"):
         assert heading in md
     # the quick tables are the committed ones (same data files, same engine)
     for key in ("table4_mean_abs_pct", "table4_max_abs_pct", "table3a_rule_mean_abs_range_pct"):
@@ -61,3 +61,7 @@ def test_full_validation_does_not_regress():
     committed = _committed()
     rep = run_ricsac(full=True)
     assert regressions(rep["tracked"], committed["tracked"], TOLERANCE_PP) == []
+    # Table 3c: one speed profile per trajectory test, each with a fit at the measured speeds
+    profiles = rep["tables"]["speed_profile"]["tests"]
+    assert sorted(p["test"] for p in profiles) == [2, 3, 6, 10]
+    assert all(any(abs(q["k"] - 1.0) < 1e-9 for q in p["points"]) for p in profiles)

@@ -76,6 +76,12 @@ def _headline(rep: dict[str, Any]) -> str:
                    f"max |error| {_f(s['max_abs'])} % over {s['n']} vehicles; Virtual CRASH on RICSAC "
                    f"{', '.join(str(n) for n in a['tests'])} (study A): {_f(a['vc_speed_pct']['mean'], 1, True)} % ± "
                    f"{_f(a['vc_speed_pct']['sd'])} %, max |error| {_f(a['vc_speed_pct']['max_abs'])} %.")
+    prof = t.get("speed_profile") or {}
+    if prof and not prof.get("pending"):
+        out.append(f"- **Table 3c (what limits 3b)**: holding the speeds at k × the measured ones, the best rest-pose fit lies at "
+                   + ", ".join(f"k = {_f(r['k_best'], 1)} (RICSAC {r['test']})" for r in prof["tests"])
+                   + f": a search that always found the best fit would still be off by mean {_f(prof['implied_mean_abs_pct'])} %, "
+                   f"max {_f(prof['implied_max_abs_pct'])} %.")
     s4 = t["speeds"]["summary"]
     out.append(f"- **Table 4 (blind impact speeds from the separation velocities)**: engine mean |error| "
                f"{_f(s4['engine_error_pct']['mean_abs'])} %, max {_f(s4['engine_error_pct']['max_abs'])} %; plain COLM on the same data "
@@ -325,6 +331,72 @@ def _table3(t: dict[str, Any]) -> str:
                          f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}",
                          ", ".join(p for p in f["at_bound"]) or "–", str(f["simulations"])])
         out.append(_table(["test", "rolling-resistance prior", "ε", "μ", "rolling resistance v1 / v2", "at a bound", "simulations"], rows))
+    out.append(_table3c(t))
+    out.append(_table3d(t))
+    return "\n".join(out)
+
+
+def _table3c(t: dict[str, Any]) -> str:
+    prof = t.get("speed_profile") or {"pending": "not in this report"}
+    out = ["### 3c — how well the rest poses fix the impact speeds (speed profile)\n"]
+    if prof.get("pending"):
+        out.append(f"Pending: {prof['pending']}.\n")
+        return "\n".join(out)
+    out.append("The impact speeds held at k × the measured speeds (measured ratio kept) and everything else 3a (fitted) "
+               "frees fitted to the rest poses by the same optimizer (search effort in the settings, `LimitSettings`): "
+               "δ_T % at each k, the smallest in bold. A blind fit that only minimises the rest-pose misfit ends near "
+               "k_best, so (k_best − 1) is the speed error the model and this evidence leave even to a perfect search; "
+               "*as good as measured*: the k whose fit is at least as good as the fit at the measured speeds.\n")
+    head = ["test"] + [f"k = {_f(k, 1)}" for k in prof["factors"]] + ["k_best", "implied error %", "as good as measured"]
+    rows = []
+    for r in prof["tests"]:
+        cells = []
+        for p in r["points"]:
+            c = _f(100 * p["delta_T"], 1)
+            cells.append(f"**{c}**" if p["k"] == r["k_best"] else c)
+        lo, hi = r["k_as_good"]
+        rows.append([str(r["test"]) + ("" if r["in_statistics"] else " †")] + cells +
+                    [_f(r["k_best"], 1), _f(r["implied_error_pct"], 0, True), f"{_f(lo, 1)}–{_f(hi, 1)}"])
+    out.append(_table(head, rows))
+    out.append(f"Implied speed error over the tests in the statistics: mean |error| {_f(prof['implied_mean_abs_pct'])} %, "
+               f"max {_f(prof['implied_max_abs_pct'])} % (grid step {_f(prof['factors'][1] - prof['factors'][0], 1)}).\n")
+    return "\n".join(out)
+
+
+def _table3d(t: dict[str, Any]) -> str:
+    ro = t.get("runout")
+    out = ["### 3d — run-out from the measured separation states (RICSAC 3, 6, 10)\n"]
+    if not ro:
+        out.append("Pending: not in this report.\n")
+        return "\n".join(out)
+    out.append("Each vehicle starts at its impact pose with its measured separation velocity and yaw rate (Vossou 2018), "
+               "without the impulse and without secondary contact: the impulse model is out of the comparison. "
+               f"*Rule*: the 3a rule's common rolling resistance {_f(ro['rule_drag'], 2)}, no steer. *Fitted*: rolling "
+               "resistance and steer of each vehicle fitted to the rest poses (3b bounds). *θ_min*: the least turn before "
+               "a rigid car spinning at the measured yaw rate stops on Coulomb friction (road μ, App. D yaw inertia, "
+               "static axle loads; an estimate, `limits.py`); *measured turn*: impact to rest heading, the smallest "
+               "turn, positive in the sense of the separation yaw rate. A measured turn near or below θ_min leaves the "
+               "tires no friction for the translation.\n")
+    fitted = {(r["test"], r["vehicle"]): r for r in ro["fit_rows"]}
+    rows = []
+    for r in ro["rule_rows"]:
+        f = fitted.get((r["test"], r["vehicle"]), {})
+        where = "" if r.get("valid_rest", True) else " (at the box)"
+        rows.append([_vehicle_label(r) + where, _f(r["separation_yaw_rate"], 2, True), _f(r["measured_turn_deg"], 0, True),
+                     _f(r["coulomb_min_turn_deg"], 0), _f(r.get("range_pct")), _f(r.get("heading_deg"), 1, True),
+                     _f(f.get("range_pct")), _f(f.get("heading_deg"), 1, True)])
+    out.append(_table(["vehicle", "yaw rate rad/s", "measured turn °", "θ_min °", "rule range %", "rule heading °",
+                       "fitted range %", "fitted heading °"], rows))
+    if ro["fits"]:
+        rows = []
+        for n, f in sorted(ro["fits"].items(), key=lambda kv: int(kv[0])):
+            v = f["values"]
+            rows.append([str(n), _f(100 * f["delta_T"]),
+                         f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}",
+                         f"{_f(math.degrees(v.get('vehicles[0].inputs.steer.value[0]', math.nan)), 1, True)} / "
+                         f"{_f(math.degrees(v.get('vehicles[1].inputs.steer.value[0]', math.nan)), 1, True)}",
+                         ", ".join(f["at_bound"]) or "–"])
+        out.append(_table(["test", "fitted δ_T %", "rolling resistance v1 / v2", "steer v1 / v2 °", "at a bound"], rows))
     return "\n".join(out)
 
 
@@ -378,22 +450,54 @@ def _table5(t: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
+def _profile_sentence(t: dict[str, Any]) -> str:
+    prof = t.get("speed_profile") or {}
+    if not prof or prof.get("pending"):
+        return "Table 3c (pending in this report) measures how far."
+    parts = [f"RICSAC {r['test']} k_best {_f(r['k_best'], 1)}" for r in prof["tests"]]
+    return (f"Table 3c measures it: with the rest poses as the only evidence the best fits lie at {', '.join(parts)} "
+            f"(× the measured speeds), an implied speed error of mean {_f(prof['implied_mean_abs_pct'])} % / max "
+            f"{_f(prof['implied_max_abs_pct'])} % for a search that always finds the best fit. 3b's errors are of that "
+            "size, so they come from the model and the evidence, not from the search.")
+
+
+def _runout_sentence(t: dict[str, Any]) -> str:
+    ro = t.get("runout") or {}
+    rows = [r for r in ro.get("fit_rows", []) if r["test"] == 10 and r["vehicle"] == "v1"]
+    if not rows:
+        return ""
+    r = rows[0]
+    below = r["measured_turn_deg"] is not None and 0 < r["measured_turn_deg"] < r["coulomb_min_turn_deg"]
+    text = (f" Table 3d separates the run-out from the impulse: started from the *measured* separation state, with drag "
+            f"and steer fitted, the Honda's rest heading still misses by {_f(r['heading_deg'], 0, True)}°.")
+    if below:
+        text += (f" Its measured turn from impact to rest ({_f(r['measured_turn_deg'], 0)}°, part of it during the "
+                 f"contact) is less than θ_min = {_f(r['coulomb_min_turn_deg'], 0)}°, the turn a rigid car needs to stop "
+                 f"the measured yaw rate ({_f(r['separation_yaw_rate'], 2, True)} rad/s) with all its tire friction "
+                 f"spent on the yaw; the Honda also travelled {_f(r.get('l_act_m'), 1)} m from impact to rest, so the tires "
+                 "alone do not explain its rest. It needs "
+                 "another yaw moment (further contact with the Torino, for instance, which the engine's contact between "
+                 "the category-default rectangles does not give here), or a smaller yaw inertia than the App. D category default, or a smaller yaw rate than "
+                 "measured.")
+    return text
+
+
 def _limits(rep: dict[str, Any]) -> str:
+    t = rep["tables"]
     return "\n".join([
         "## What limits the accuracy\n",
         "- **Data floor (Table 1)**: the measured separation velocities do not conserve momentum; no impulse model can "
         "do better than that residual at the impulse level, and the blind speeds of Table 4 inherit it.",
         "- **Unknown post-impact conditions**: no source gives the post-impact wheel drag, lock-up or steer of any test "
         "(the RICSAC Summary Forms do, but were not available). With the impact speeds known they can be fitted "
-        "(3a fitted); with the speeds unknown too, speed and drag trade off along the run-out: 3b reproduces the rest "
-        "poses closely (small δ_T) at speeds well away from the measured ones, and the within-tolerance column shows "
-        "how wide the set of equally good speeds is. Virtual CRASH (study A) took the post-impact rolling resistance "
-        "of every wheel from the Summary Forms; here it is calibrated on the other tests (a weak prior), which does "
-        "not remove the ambiguity. One common rule (3a rule) cannot serve light and heavy damage alike.",
+        "(3a fitted); with the speeds unknown too, speed and drag trade off along the run-out, and the rest poses do "
+        "not pin the speeds. " + _profile_sentence(t) + " Virtual CRASH (study A) took the post-impact rolling "
+        "resistance of every wheel from the Summary Forms and matched the post-impact trajectories as well; here the "
+        "drag is calibrated on the other tests (a weak prior), which does not remove the ambiguity. One common rule "
+        "(3a rule) cannot serve light and heavy damage alike.",
         "- **RICSAC 10**: with the measured speeds the engine cannot reproduce the Honda's rest heading within the "
         "bounds (3a fitted: the fit sits on several bounds and its δ_T is the largest); the blind fit then prefers "
-        "much lower speeds. The Honda's yaw response to the side impact (Table 2: largest yaw-rate error) is the "
-        "model-side limit.",
+        "much lower speeds." + _runout_sentence(t),
         "- **Vehicle data**: outlines, CG-to-bumper distances and inertias are CRASH3 category defaults; wheelbase, CG "
         "position, track and CG height are estimates; the crush-profile conventions (side of C1, sign of D) are "
         "assumed. The impulse point follows from these.",
@@ -433,8 +537,8 @@ def render_markdown(rep: dict[str, Any]) -> str:
         _table4(t),
         _table5(t),
         _limits(rep),
-        f"## CI tracking\n\n`tests/python/test_validation_ricsac.py` reruns every table on every CI run (Tables 3a fitted "
-        f"and 3b with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 2 minutes) and "
+        f"## CI tracking\n\n`tests/python/test_validation_ricsac.py` reruns every table on every CI run (Tables 3a fitted, "
+        f"3b and 3c with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 4 minutes) and "
         f"fails if a tracked blind speed error (mean or max |error| of Tables 3b and 4) is more than "
         f"{_f(rep['tracking_tolerance_pp'], 1)} percentage points worse than in `ricsac.json`. Tracked figures: "
         + ", ".join(f"{k} = {_f(v, 2)}" for k, v in rep["tracked"].items()) + ".\n",

@@ -10,6 +10,7 @@ from typing import Any
 from .data import RicsacTest, default_directory, load_tests
 from .impulse_tables import consistency_table, impulse_table, speed_table, study_b_table
 from .settings import DEFAULT, Settings
+from .limits import runout_table, speed_profile_table
 from .trajectory import blind_table, fitted_table, forward_rule_table
 
 __all__ = ["SCHEMA", "run_ricsac", "tracked_figures"]
@@ -74,8 +75,8 @@ def tracked_figures(report: dict[str, Any]) -> dict[str, float | None]:
 
 def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None = None, full: bool = True,
                blind_only: set[int] | None = None, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """All tables. ``full=False`` skips the optimizer tables (3a fitted, 3b), which then read
-    as pending; ``blind_only`` limits 3b to some tests."""
+    """All tables. ``full=False`` skips the long optimizer tables (3a fitted, 3b, 3c), which
+    then read as pending; ``blind_only`` limits 3b to some tests."""
     from .. import engine
 
     t0 = time.perf_counter()
@@ -92,10 +93,14 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
         fitted = fitted_table(tests, settings, progress=say)
         tables["trajectory_fitted"] = fitted
         tables["blind"] = blind_table(tests, settings, fitted=fitted, only=blind_only, progress=say)
+        tables["speed_profile"] = speed_profile_table(tests, settings, progress=say)
     else:
         why = "not run: the optimizer tables run with `crashrecon validate ricsac` (or CRASHRECON_VALIDATION_FULL=1)"
         tables["trajectory_fitted"] = {"pending": why}
         tables["blind"] = {"pending": why}
+        tables["speed_profile"] = {"pending": why}
+    say("table 3d: run-out from the measured separation states")
+    tables["runout"] = runout_table(tests, settings, tables["trajectory_rule"]["post_impact_rolling_resistance"], progress=say)
     say("table 4: speeds from the separation velocities")
     tables["speeds"] = speed_table(tests, settings)
     say("table 5: study B")

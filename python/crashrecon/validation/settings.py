@@ -11,7 +11,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-__all__ = ["DEFAULT", "BlindSettings", "ForwardRules", "ImpulseRules", "Settings", "SpeedFitSettings"]
+__all__ = ["DEFAULT", "BlindSettings", "ForwardRules", "ImpulseRules", "LimitSettings", "Settings", "SpeedFitSettings"]
 
 
 @dataclass(frozen=True)
@@ -116,6 +116,21 @@ class BlindSettings:
 
 
 @dataclass(frozen=True)
+class LimitSettings:
+    """Tables 3c and 3d (``limits.py``): what limits Table 3b. The free parameters and
+    bounds are those of :class:`BlindSettings`; only the search effort differs."""
+
+    #: 3c: impact speeds held at these multiples of the measured speeds (measured ratio kept).
+    profile_factors: tuple[float, ...] = tuple(round(0.5 + 0.1 * k, 1) for k in range(11))
+    #: 3c and 3d: optimizer budget per fit (CMA-ES simulations) and restarts, no extension.
+    #: At 1500 / 1 the 3c fit at k = 1 reproduces the δ_T of Table 3a (fitted, budget 3000
+    #: extended) to 0.05 percentage points on all four tests.
+    profile_budget: int = 1500
+    profile_restarts: int = 1
+    runout_budget: int = 1500
+
+
+@dataclass(frozen=True)
 class Settings:
     """All settings of one validation run."""
 
@@ -123,6 +138,7 @@ class Settings:
     forward: ForwardRules = field(default_factory=ForwardRules)
     speed_fit: SpeedFitSettings = field(default_factory=SpeedFitSettings)
     blind: BlindSettings = field(default_factory=BlindSettings)
+    limits: LimitSettings = field(default_factory=LimitSettings)
 
     def as_dict(self) -> dict[str, Any]:
         """Plain dict for the JSON report."""

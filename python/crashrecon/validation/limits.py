@@ -1,0 +1,180 @@
+"""Tables 3c and 3d: what limits the blind speeds of Table 3b, measured rather than argued.
+
+* **3c — speed profile of the rest evidence.** For each trajectory test, the impact speeds
+  of the moving vehicles are held at k × the measured speeds (k on a grid, the measured
+  ratio kept) and everything 3a (fitted) frees — ε, μ, impulse-point offset, post-impact
+  steer and rolling resistance of each vehicle — is fitted to the rest poses by the same
+  optimizer. The curve δ_T(k) is the best rest-pose fit the model can reach at each speed
+  scale. A blind method that only minimises the rest-pose misfit ends near the k of the
+  smallest δ_T, so (k_best − 1) is the speed error that the model and this evidence leave
+  even to a perfect search; a flat curve means the rest poses cannot tell the speeds apart.
+* **3d — run-out from the measured separation state** (tests with Vossou 2018 separation
+  velocities *and* Day 2004 geometry: RICSAC 3, 6, 10). Each vehicle starts at its impact
+  pose with its measured separation velocity and yaw rate, without the impulse and without
+  secondary contact, so the impulse model is out of the comparison and what remains is the
+  run-out model with the unknown post-impact conditions: (a) the 3a rule's common rolling
+  resistance, no steer; (b) rolling resistance and steer of each vehicle fitted to the rest
+  poses (bounds of :class:`~crashrecon.validation.settings.BlindSettings`). The start at
+  the impact pose (not the separation pose, which no source gives) is an approximation of
+  the order of the ~0.1 s contact.
+
+  Beside it, a bound that needs no simulation: a rigid car spinning at ω₀ on Coulomb
+  friction μ turns at least θ_min = I_z ω₀² / (2 M_max) before its yaw stops, with M_max =
+  μ g Σ m_i r_i the largest yaw moment the tires can give (static axle loads m_i, wheel
+  distances r_i from the CG). It is an estimate, not a strict bound (load transfer shifts
+  the axle loads), but a measured turn near or below θ_min means the tires would have had
+  to spend nearly all their friction on stopping the yaw and almost none on the
+  translation: a run-out model that spends it on both turns the car farther.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .. import engine
+from ..vehicles import load_database
+from .data import ROLES, RicsacTest
+from .frames import wrap_deg
+from .scenario import trajectory_layout
+from .settings import Settings
+from .trajectory import _base_spec, _evidence, _free, rest_errors, trajectory_tests
+
+__all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table"]
+
+G = 9.81
+
+
+# --------------------------------------------------------------------------------------------
+# 3c: speed profile
+# --------------------------------------------------------------------------------------------
+
+
+def _fit_rests(test: RicsacTest, spec: dict[str, Any], free: list[dict[str, Any]], settings: Settings,
+               budget: int, restarts: int) -> Any:
+    from ..reconstruct import reconstruct
+
+    return reconstruct(spec, evidence=_evidence(test), free=free, seed=settings.blind.seed, max_evals=budget,
+                       restarts=restarts, extend=1.0, threads=settings.blind.threads)
+
+
+def speed_profile_table(tests: list[RicsacTest], settings: Settings,
+                        progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Table 3c (module doc): best rest-pose fit δ_T at k × the measured impact speeds."""
+    lim, f = settings.limits, settings.forward
+    out_tests = []
+    for t in trajectory_tests(tests):
+        if progress:
+            progress(f"3c speed profile: {t.id}")
+        measured = trajectory_layout(t).speeds
+        points = []
+        for k in lim.profile_factors:
+            layout = trajectory_layout(t, tuple(k * s for s in measured))
+            spec = _base_spec(t, layout, settings, restitution=f.restitution, friction=f.friction, drag=(0.05, 0.05))
+            fit = _fit_rests(t, spec, _free(layout, settings, speeds=False, drag_prior=None), settings,
+                             lim.profile_budget, lim.profile_restarts)
+            points.append({"k": float(k), "delta_T": float(fit.delta_T), "simulations": int(fit.simulations),
+                           "values": fit.values})
+        best = min(points, key=lambda p: p["delta_T"])
+        at_one = min(points, key=lambda p: abs(p["k"] - 1.0))
+        # the speed factors whose fit is at least as good as the fit at the measured speeds
+        as_good = [p["k"] for p in points if p["delta_T"] <= at_one["delta_T"]]
+        out_tests.append({
+            "test": t.number, "in_statistics": t.in_statistics, "measured_speeds": list(measured),
+            "points": points, "k_best": best["k"], "delta_T_best": best["delta_T"],
+            "delta_T_measured": at_one["delta_T"], "k_as_good": [min(as_good), max(as_good)],
+            "implied_error_pct": 100.0 * (best["k"] - 1.0),
+        })
+    stat = [r for r in out_tests if r["in_statistics"]]
+    return {"tests": out_tests, "factors": list(lim.profile_factors),
+            "implied_mean_abs_pct": float(np.mean([abs(r["implied_error_pct"]) for r in stat])) if stat else None,
+            "implied_max_abs_pct": float(np.max([abs(r["implied_error_pct"]) for r in stat])) if stat else None}
+
+
+# --------------------------------------------------------------------------------------------
+# 3d: run-out from the measured separation state
+# --------------------------------------------------------------------------------------------
+
+
+def coulomb_min_rotation_deg(spec_vehicle: dict[str, Any], yaw_rate: float, mu: float) -> float:
+    """θ_min (degrees) of a rigid car of the core vehicle spec ``spec_vehicle`` spinning at
+    ``yaw_rate`` (rad/s) on friction ``mu`` (module doc): I_z ω² / (2 μ g Σ m_i r_i), static
+    axle loads."""
+    m, iz = spec_vehicle["mass"], spec_vehicle["yaw_inertia"]
+    a = spec_vehicle["cg_to_front_axle"]
+    b = spec_vehicle["wheelbase"] - a
+    r_front = math.hypot(a, 0.5 * spec_vehicle["track_front"])
+    r_rear = math.hypot(b, 0.5 * spec_vehicle["track_rear"])
+    lever = (b * r_front + a * r_rear) / (a + b)  # static load shares b/L front, a/L rear
+    m_max = mu * G * m * lever
+    return math.degrees(iz * yaw_rate * yaw_rate / (2.0 * m_max))
+
+
+def _runout_spec(test: RicsacTest, settings: Settings, drag: tuple[float, float]) -> dict[str, Any]:
+    """Both vehicles at their impact poses with the measured separation velocities (Vossou
+    2018 → ISO: the Day-frame ISO image is the Vossou frame turned by 180°, ``frames.py``),
+    no impulse, no contact."""
+    f = settings.forward
+    layout = trajectory_layout(test)
+    spec = _base_spec(test, layout, settings, restitution=f.restitution, friction=f.friction, drag=drag)
+    spec["impacts"] = []
+    spec["contact"]["enabled"] = False
+    for i, r in enumerate(ROLES):
+        vx, vy, w = test.velocities(r, "separation")
+        ini = spec["vehicles"][i]["initial"]
+        ini["speed"] = math.hypot(vx, vy)
+        ini["course"] = math.atan2(-vy, -vx)
+        ini["yaw_rate"] = float(w)
+    return spec
+
+
+def _runout_rows(test: RicsacTest, spec: dict[str, Any], result: Any, settings: Settings) -> list[dict[str, Any]]:
+    layout = trajectory_layout(test)
+    errs = rest_errors(test, layout, result.rest_poses, result.history)
+    rows = []
+    for i, r in enumerate(ROLES):
+        w = float(test.velocities(r, "separation")[2])
+        impact_h = test.day_pose(r, "impact").heading_deg
+        rest_h = test.day_pose(r, "rest").heading_deg
+        # measured rotation from impact to rest, the smallest turn, signed positive in the
+        # sense of the separation yaw rate (Day's frame turns the other way: ψ̇_Day = −Ω_V)
+        turn = wrap_deg(rest_h - impact_h) * (-1.0 if w > 0 else 1.0)
+        e = errs[r]
+        rows.append({"test": test.number, "vehicle": r, "name": test.vehicle(r).name,
+                     "in_statistics": test.in_statistics, "valid_rest": e.get("valid_rest", True),
+                     "range_pct": e.get("range_pct"), "heading_deg": e.get("heading_deg"), "l_act_m": e.get("l_act_m"),
+                     "separation_yaw_rate": w, "measured_turn_deg": turn if abs(w) > 1e-9 else None,
+                     "coulomb_min_turn_deg": coulomb_min_rotation_deg(spec["vehicles"][i], w, settings.forward.road_mu)})
+    return rows
+
+
+def runout_table(tests: list[RicsacTest], settings: Settings, rule_drag: float, *, fit: bool = True,
+                 progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Table 3d (module doc). ``rule_drag``: the 3a rule's common post-impact rolling
+    resistance; ``fit``: also fit rolling resistance and steer of each vehicle."""
+    lim, b = settings.limits, settings.blind
+    rule_rows, fit_rows, fits = [], [], {}
+    for t in trajectory_tests(tests):
+        if not t.has_velocities:
+            continue
+        if progress:
+            progress(f"3d run-out: {t.id}")
+        spec = _runout_spec(t, settings, (rule_drag, rule_drag))
+        spec["options"]["record"] = True
+        rule_rows += _runout_rows(t, spec, engine.simulate(spec), settings)
+        if not fit:
+            continue
+        free = []
+        for i in range(2):
+            free.append({"path": f"vehicles[{i}].rolling_resistance", "bounds": list(b.rolling_resistance_bounds),
+                         "label": f"post-impact rolling resistance {ROLES[i]}"})
+            free.append({"path": f"vehicles[{i}].inputs.steer.value[0]", "bounds": [-b.steer_bound, b.steer_bound],
+                         "label": f"post-impact steer {ROLES[i]}"})
+        result = _fit_rests(t, spec, free, settings, lim.runout_budget, lim.profile_restarts)
+        fits[t.number] = {"values": result.values, "delta_T": float(result.delta_T),
+                          "at_bound": [p["path"] for p in result.as_dict()["parameters"] if p["at_bound"]]}
+        fit_rows += _runout_rows(t, result.result.spec, result.result, settings)
+    return {"rule_rows": rule_rows, "fit_rows": fit_rows, "fits": fits, "rule_drag": rule_drag}
