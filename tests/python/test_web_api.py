@@ -842,7 +842,10 @@ def test_serve_command_prints_the_url_serves_and_stops_on_ctrl_c(tmp_path):
         info = json.loads(urllib.request.urlopen(base + "api/info", timeout=10).read())
         assert info["case"] == "cases/tbone-90deg-auto.yaml"
         proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=10)
+        # the exit waits for the server's warm-up thread (Api._warm_up, not a daemon: it
+        # imports the study modules, SciPy among them); on a loaded machine with a cold disk
+        # cache (a fresh CI venv) that import alone took more than 10 s once
+        out, err = proc.communicate(timeout=90)
         assert proc.returncode == 0, err
         assert "stopped" in out
     finally:

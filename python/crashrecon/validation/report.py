@@ -70,12 +70,16 @@ def _headline(rep: dict[str, Any]) -> str:
     if blind.get("pending"):
         out.append(f"- **Table 3b (blind impact speeds from the rest poses)**: pending — {blind['pending']}.")
     else:
-        s = blind["summary"]["error_pct"]
+        s, sb = blind["summary"]["error_pct"], blind["summary"]
         out.append(f"- **Table 3b (blind impact speeds from the rest poses, RICSAC {', '.join(str(n) for n in sorted({r['test'] for r in blind['rows']}))})**: "
                    f"error {_f(s['mean'], 1, True)} % ± {_f(s['sd'])} % (mean ± SD), mean |error| {_f(s['mean_abs'])} %, "
                    f"max |error| {_f(s['max_abs'])} % over {s['n']} vehicles; Virtual CRASH on RICSAC "
                    f"{', '.join(str(n) for n in a['tests'])} (study A): {_f(a['vc_speed_pct']['mean'], 1, True)} % ± "
-                   f"{_f(a['vc_speed_pct']['sd'])} %, max |error| {_f(a['vc_speed_pct']['max_abs'])} %.")
+                   f"{_f(a['vc_speed_pct']['sd'])} %, max |error| {_f(a['vc_speed_pct']['max_abs'])} %."
+                   + (f" Like for like on the tests both reconstructed (RICSAC {', '.join(str(n) for n in sb['shared_tests'])}): "
+                      f"mean |error| {_f(sb['shared_error_pct']['mean_abs'])} %, max {_f(sb['shared_error_pct']['max_abs'])} %, "
+                      f"Virtual CRASH {_f(sb['shared_vc_pct']['mean_abs'])} %, max {_f(sb['shared_vc_pct']['max_abs'])} %."
+                      if sb.get("shared_tests") else ""))
     prof = t.get("speed_profile") or {}
     if prof and not prof.get("pending"):
         out.append(f"- **Table 3c (what limits 3b)**: holding the speeds at k × the measured ones, the best rest-pose fit lies at "
@@ -319,11 +323,15 @@ def _table3(t: dict[str, Any]) -> str:
                    "apart, not a confidence interval.\n")
         out.append(_table(["vehicle", "measured m/s", "estimated m/s", "error %", "within tolerance m/s", "range %", "heading °", "δ_T %",
                            "Virtual CRASH %", "VC COLM %"], rows))
-        out.append(_table(["summary", "mean", "SD", "mean |e|", "max |e| (n)"], [
-            ["this engine, speed error %"] + _stat_cells(blind["summary"]["error_pct"]),
-            [f"Virtual CRASH, RICSAC {', '.join(str(n) for n in a['tests'])} (study A)"] + _stat_cells(a["vc_speed_pct"]),
-            ["study A COLM windows (centre)"] + _stat_cells(a["colm_pct"]),
-        ]))
+        sm = blind["summary"]
+        rows = [["this engine, speed error %"] + _stat_cells(sm["error_pct"]),
+                [f"Virtual CRASH, RICSAC {', '.join(str(n) for n in a['tests'])} (study A)"] + _stat_cells(a["vc_speed_pct"]),
+                ["study A COLM windows (centre)"] + _stat_cells(a["colm_pct"])]
+        if sm.get("shared_tests"):
+            shared = ", ".join(str(n) for n in sm["shared_tests"])
+            rows += [[f"like for like, RICSAC {shared}: this engine"] + _stat_cells(sm["shared_error_pct"]),
+                     [f"like for like, RICSAC {shared}: Virtual CRASH"] + _stat_cells(sm["shared_vc_pct"])]
+        out.append(_table(["summary", "mean", "SD", "mean |e|", "max |e| (n)"], rows))
         rows = []
         for n, f in sorted(blind["fits"].items(), key=lambda kv: int(kv[0])):
             v = f["values"]

@@ -333,7 +333,13 @@ def blind_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, A
                          "within_tolerance_range": within,
                          "study_a": _study_a(t, r)})
     stat = [r for r in rows if r["in_statistics"]]
-    return {"rows": rows, "fits": fits, "summary": {"error_pct": summary(r["error_pct"] for r in stat)},
+    # like for like: the tests that Virtual CRASH (study A) reconstructed too
+    shared = [r for r in stat if r.get("study_a")]
+    return {"rows": rows, "fits": fits,
+            "summary": {"error_pct": summary(r["error_pct"] for r in stat),
+                        "shared_error_pct": summary(r["error_pct"] for r in shared),
+                        "shared_vc_pct": summary(r["study_a"]["vc_speed_pct"] for r in shared),
+                        "shared_tests": sorted({r["test"] for r in shared})},
             "study_a": _study_a_summary(tests)}
 
 
