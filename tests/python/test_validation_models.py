@@ -240,21 +240,10 @@ def test_spinning_car_with_locked_wheels_turns_exactly_the_coulomb_minimum():
     assert turn["free"] > bound
 
 
-def _with_engine_rests(t, values):
-    """A copy of test ``t`` whose measured rests are the engine's rests with ``values`` set."""
+def _with_rests(t, rests):
+    """A copy of test ``t`` whose measured rests are ``rests`` (ISO poses, rad)."""
     import copy
 
-    from crashrecon import engine
-    from crashrecon.reconstruct.objective import set_spec_path
-    from crashrecon.validation.scenario import trajectory_layout
-    from crashrecon.validation.settings import DEFAULT
-    from crashrecon.validation.trajectory import _base_spec
-
-    layout = trajectory_layout(t)
-    spec = _base_spec(t, layout, DEFAULT, restitution=0.1, friction=1.0, drag=(0.05, 0.05))
-    for path, value in values.items():
-        set_spec_path(spec, path, value)
-    rests = engine.simulate(spec).rest_poses
     raw = copy.deepcopy(t.raw)
     for i, role in enumerate(("v1", "v2")):
         x, y, h = iso_to_day(rests[i][0], rests[i][1], math.degrees(rests[i][2]))
@@ -269,43 +258,47 @@ def test_speed_profile_of_engine_made_rests_is_smallest_at_the_true_speeds():
     # (δ_T 0.0 % against 7.5 % and 8.4 % when this was written)
     import dataclasses
 
+    from crashrecon import engine
+    from crashrecon.reconstruct.objective import set_spec_path
     from crashrecon.validation.limits import speed_profile_table
+    from crashrecon.validation.scenario import trajectory_layout
     from crashrecon.validation.settings import DEFAULT
+    from crashrecon.validation.trajectory import _base_spec
 
-    t = _with_engine_rests(_test(6), {"impacts[0].restitution": 0.15, "impacts[0].friction": 0.8,
-                                      "vehicles[0].rolling_resistance": 0.08, "vehicles[1].rolling_resistance": 0.12})
+    t = _test(6)
+    spec = _base_spec(t, trajectory_layout(t), DEFAULT, restitution=0.1, friction=1.0, drag=(0.05, 0.05))
+    truth = {"impacts[0].restitution": 0.15, "impacts[0].friction": 0.8,
+             "vehicles[0].rolling_resistance": 0.08, "vehicles[1].rolling_resistance": 0.12}
+    for path, value in truth.items():
+        set_spec_path(spec, path, value)
+    made = _with_rests(t, engine.simulate(spec).rest_poses)
     settings = dataclasses.replace(DEFAULT, limits=dataclasses.replace(DEFAULT.limits, profile_factors=(0.8, 1.0, 1.2)))
-    prof = speed_profile_table([t], settings)["tests"][0]
+    prof = speed_profile_table([made], settings)["tests"][0]
     by_k = {p["k"]: p["delta_T"] for p in prof["points"]}
     assert prof["k_best"] == 1.0 and prof["implied_error_pct"] == 0.0
     assert by_k[1.0] < 0.005
     assert min(by_k[0.8], by_k[1.2]) > 4 * by_k[1.0]
 
 
-def test_runout_from_engine_made_separation_reproduces_the_engine_rests():
-    # Table 3d's start (impact pose, measured separation velocity, no impulse): with the
-    # separation state replaced by a state the engine itself ran out from, the rule run-out
-    # must land on the rests the engine made from that state
-    import copy
-
-    from crashrecon import engine
-    from crashrecon.validation.limits import _runout_spec
+def test_runout_starts_along_the_measured_separation_velocity_towards_the_measured_rest():
+    # Table 3d maps Vossou's separation velocities into the Day-based ISO frame; the two
+    # sources are independent, so the mapped velocity must point from the impact position
+    # towards the measured rest (within 3–8° here) for the cars leaving at a large angle to
+    # the site axes, where a wrong sign or mirror would point it 23°–162° away
+    from crashrecon.validation.limits import _runout_spec, runout_table
     from crashrecon.validation.settings import DEFAULT
 
-    t = _test(6)
-    spec = _runout_spec(t, DEFAULT, (0.07, 0.07))
-    rests = engine.simulate(spec).rest_poses
-    raw = copy.deepcopy(t.raw)
-    for i, role in enumerate(("v1", "v2")):
-        x, y, h = iso_to_day(rests[i][0], rests[i][1], math.degrees(rests[i][2]))
-        rest = raw["day2004"][role]["rest"]
-        rest["x"]["value"], rest["y"]["value"], rest["heading"]["value"] = x, y, h
-    made = parse_test(raw, "engine-made rests")
-    from crashrecon.validation.limits import runout_table
-
-    table = runout_table([made], DEFAULT, 0.07, fit=False)
-    for row in table["rule_rows"]:
-        assert row["range_pct"] < 1e-6 and abs(row["heading_deg"]) < 1e-6
+    for number, roles in ((6, (0, 1)), (10, (0,))):
+        t = _test(number)
+        spec = _runout_spec(t, DEFAULT, (0.05, 0.05))
+        assert spec["impacts"] == [] and spec["contact"]["enabled"] is False
+        for i in roles:
+            ini = spec["vehicles"][i]["initial"]
+            rest = day_to_iso(*(lambda p: (p.x, p.y, p.heading_deg))(t.day_pose(("v1", "v2")[i], "rest")))
+            to_rest = math.degrees(math.atan2(rest[1] - ini["y"], rest[0] - ini["x"]))
+            assert abs(wrap_deg(math.degrees(ini["course"]) - to_rest)) < 10.0, (number, i)
+    table = runout_table(load_tests(), DEFAULT, 0.05, fit=False)
+    assert sorted({r["test"] for r in table["rule_rows"]}) == [3, 6, 10]  # velocities and geometry both
 
 
 # --- statistics and tracking -----------------------------------------------------------------------

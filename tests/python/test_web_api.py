@@ -832,7 +832,11 @@ def test_serve_command_prints_the_url_serves_and_stops_on_ctrl_c(tmp_path):
 
     ws = make_workspace(tmp_path)
     proc = subprocess.Popen([sys.executable, "-m", "crashrecon.cli", "serve", "cases/tbone-90deg-auto.yaml", "--port", "0"],
-                            cwd=ws, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            cwd=ws, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            # Ctrl-C as in a terminal: a test run started in the background of a
+                            # shell without job control inherits SIGINT ignored, and Python then
+                            # keeps ignoring it (no KeyboardInterrupt, the server never stops)
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         line = proc.stdout.readline()
         assert line.startswith("crashrecon workspace: http://127.0.0.1:"), line + proc.stderr.read()
@@ -842,10 +846,9 @@ def test_serve_command_prints_the_url_serves_and_stops_on_ctrl_c(tmp_path):
         info = json.loads(urllib.request.urlopen(base + "api/info", timeout=10).read())
         assert info["case"] == "cases/tbone-90deg-auto.yaml"
         proc.send_signal(signal.SIGINT)
-        # the exit waits for the server's warm-up thread (Api._warm_up, not a daemon: it
-        # imports the study modules, SciPy among them); on a loaded machine with a cold disk
-        # cache (a fresh CI venv) that import alone took more than 10 s once
-        out, err = proc.communicate(timeout=90)
+        # the exit may wait for the server's warm-up thread (Api._warm_up imports the study
+        # modules, SciPy among them), a few seconds on a loaded machine
+        out, err = proc.communicate(timeout=30)
         assert proc.returncode == 0, err
         assert "stopped" in out
     finally:
