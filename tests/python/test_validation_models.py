@@ -119,6 +119,18 @@ def test_side_crush_centroid_moves_towards_the_deeper_end():
     assert -0.5 * v.width < c.y < 0.0
 
 
+def test_damage_jams_the_wheels_of_the_damaged_end_or_the_nearest_wheel_of_the_side():
+    from crashrecon.validation.scenario import damage_wheels
+
+    t10, t3, t2 = _test(10), _test(3), _test(2)
+    assert damage_wheels(t10.vehicle("v1")) == [0, 1]  # Honda: front damage, both front wheels
+    assert damage_wheels(t3.vehicle("v2")) == [2, 3]  # Pinto: rear damage, both rear wheels
+    # Torino, right side, damage centre D = 1.69 m ahead of the CG: the front-right wheel
+    assert damage_wheels(t10.vehicle("v2")) == [1]
+    # Pinto, right side, D = 0.35 m: nearer the front axle (1.07 m ahead) than the rear (1.31 m behind)
+    assert damage_wheels(t2.vehicle("v2")) == [1]
+
+
 def test_contact_plane_is_the_struck_face():
     assert plane_tangent_angle("front_to_side_60", 180.0, 60.0, "right") == 60.0
     assert plane_tangent_angle("front_to_rear_10", 180.0, 170.0, "rear") == 260.0

@@ -61,6 +61,8 @@ def test_full_validation_does_not_regress():
     committed = _committed()
     rep = run_ricsac(full=True)
     assert regressions(rep["tracked"], committed["tracked"], TOLERANCE_PP) == []
+    # 3a fitted with the damaged wheels' lock-ups: both vehicles of the four trajectory tests
+    assert len(rep["tables"]["trajectory_fitted_locks"]["rows"]) == 8
     # Table 3c: one speed profile per trajectory test, each with a fit at the measured speeds
     profiles = rep["tables"]["speed_profile"]["tests"]
     assert sorted(p["test"] for p in profiles) == [2, 3, 6, 10]

@@ -90,8 +90,9 @@ def _headline(rep: dict[str, Any]) -> str:
     out.append(f"- **Table 4 (blind impact speeds from the separation velocities)**: engine mean |error| "
                f"{_f(s4['engine_error_pct']['mean_abs'])} %, max {_f(s4['engine_error_pct']['max_abs'])} %; plain COLM on the same data "
                f"{_f(s4['colm_error_pct']['mean_abs'])} %, max {_f(s4['colm_error_pct']['max_abs'])} % ({s4['engine_error_pct']['n']} vehicles).")
-    for key, label in (("trajectory_rule", "Table 3a, one rule"), ("trajectory_fitted", "Table 3a, post-impact conditions fitted")):
-        tab = t[key]
+    for key, label in (("trajectory_rule", "Table 3a, one rule"), ("trajectory_fitted", "Table 3a, post-impact conditions fitted"),
+                       ("trajectory_fitted_locks", "Table 3a, fitted with the damaged wheels' lock-ups (Day's procedure)")):
+        tab = t.get(key) or {"pending": "not in this report"}
         if tab.get("pending"):
             out.append(f"- **{label}**: pending — {tab['pending']}.")
             continue
@@ -267,6 +268,38 @@ _TRAJ_HEAD = ["vehicle", "L_act m", "Δxy m", "range %", "heading °", "SIMON ra
               "EDSMAC4 range %", "EDSMAC4 heading °"]
 
 
+def _param_label(path: str) -> str:
+    """``vehicles[1].inputs.brake[2].value[0]`` → ``vehicles[1] brake[2]`` (short, unambiguous)."""
+    return (path.replace("impacts[0].", "").replace(".inputs.steer.value[0]", " steer").replace(".inputs.", " ")
+            .replace(".value[0]", "").replace(".rolling_resistance", " rolling resistance"))
+
+
+def _fitted_section(fit: dict[str, Any], title: str, intro: str, locks: bool = False) -> str:
+    out = [title]
+    if fit.get("pending"):
+        out.append(f"Pending: {fit['pending']}.\n")
+        return "\n".join(out)
+    out.append(intro)
+    out.append(_table(_TRAJ_HEAD, _traj_rows(fit)))
+    out.append(_traj_summary(fit))
+    rows = []
+    for n, f in sorted(fit["fits"].items(), key=lambda kv: int(kv[0])):
+        v = f["values"]
+        row = [str(n), _f(100 * (f["delta_T"] or math.nan)), _f(v.get("impacts[0].restitution"), 3), _f(v.get("impacts[0].friction"), 2),
+               f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}",
+               f"{_f(math.degrees(v.get('vehicles[0].inputs.steer.value[0]', math.nan)), 1, True)} / "
+               f"{_f(math.degrees(v.get('vehicles[1].inputs.steer.value[0]', math.nan)), 1, True)}"]
+        if locks:
+            names = ("FL", "FR", "RL", "RR")
+            row.append(" / ".join(", ".join(f"{names[j]} {_f(v.get(f'vehicles[{i}].inputs.brake[{j}].value[0]'), 2)}" for j in wheels)
+                                  for i, wheels in enumerate(f.get("damage_wheels") or [[], []])))
+        row.append(", ".join(_param_label(p) for p in f["at_bound"]) or "–")
+        rows.append(row)
+    head = ["test", "δ_T %", "ε", "μ", "rolling resistance v1 / v2", "steer v1 / v2 °"]
+    out.append(_table(head + (["brake factor v1 / v2"] if locks else []) + ["at a bound"], rows))
+    return "\n".join(out)
+
+
 def _table3(t: dict[str, Any]) -> str:
     out = ["## Table 3 — impact to rest, RICSAC 2, 3, 6, 10\n",
            "Day's definitions (SAE 2004-01-1207): range error = |rest_sim − rest_measured| / L_act, L_act = distance "
@@ -281,24 +314,18 @@ def _table3(t: dict[str, Any]) -> str:
                f"{_f(rule['free_rolling_summary']['all']['range_pct']['mean_abs'])} %.\n")
     out.append(_table(_TRAJ_HEAD, _traj_rows(rule)))
     out.append(_traj_summary(rule))
-    fit = t["trajectory_fitted"]
-    out.append("### 3a — forward, post-impact conditions fitted to the rest poses (reported as fitted)\n")
-    if fit.get("pending"):
-        out.append(f"Pending: {fit['pending']}.\n")
-    else:
-        out.append("Measured impact speeds; ε, μ, impulse-point offset, and each vehicle's post-impact steer and rolling "
-                   "resistance fitted by the reconstruction optimizer. δ_T = the optimizer's trajectory error.\n")
-        out.append(_table(_TRAJ_HEAD, _traj_rows(fit)))
-        out.append(_traj_summary(fit))
-        rows = []
-        for n, f in sorted(fit["fits"].items(), key=lambda kv: int(kv[0])):
-            v = f["values"]
-            rows.append([str(n), _f(100 * (f["delta_T"] or math.nan)), _f(v.get("impacts[0].restitution"), 3), _f(v.get("impacts[0].friction"), 2),
-                         f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}",
-                         f"{_f(math.degrees(v.get('vehicles[0].inputs.steer.value[0]', math.nan)), 1, True)} / "
-                         f"{_f(math.degrees(v.get('vehicles[1].inputs.steer.value[0]', math.nan)), 1, True)}",
-                         ", ".join(p.split(".")[-1] if "steer" not in p else p.split(".")[0] + " steer" for p in f["at_bound"]) or "–"])
-        out.append(_table(["test", "δ_T %", "ε", "μ", "rolling resistance v1 / v2", "steer v1 / v2 °", "at a bound"], rows))
+    out.append(_fitted_section(
+        t["trajectory_fitted"], "### 3a — forward, post-impact conditions fitted to the rest poses (reported as fitted)\n",
+        "Measured impact speeds; ε, μ, impulse-point offset, and each vehicle's post-impact steer and rolling "
+        "resistance fitted by the reconstruction optimizer. δ_T = the optimizer's trajectory error.\n"))
+    out.append(_fitted_section(
+        t.get("trajectory_fitted_locks") or {"pending": "not in this report"},
+        "### 3a — fitted as above, with the lock-up of the wheels at the damage free too (Day's procedure)\n",
+        "As 3a fitted, and the brake factor (0 rolling … 1 locked) of each wheel the damage can jam is free: both "
+        "wheels of a damaged front or rear, or the wheel of a damaged side nearest the damage centre "
+        "(`scenario.damage_wheels`). Day fitted SIMON's and EDSMAC4's wheel lock-ups to the test data in the same way, "
+        "so this is the like-for-like comparison with their columns. Not used in 3b: with the speeds free as well the "
+        "extra freedom lets the fit reach the rests at speeds further from the measured ones.\n", locks=True))
     blind = t["blind"]
     out.append("### 3b — blind: impact speeds reconstructed from the rest poses\n")
     if blind.get("pending"):
@@ -490,6 +517,19 @@ def _runout_sentence(t: dict[str, Any]) -> str:
     return text
 
 
+def _locks_sentence(t: dict[str, Any]) -> str:
+    tab = t.get("trajectory_fitted_locks") or {}
+    rows = [r for r in tab.get("rows", []) if r["test"] == 10 and r["vehicle"] == "v1"]
+    plain = [r for r in (t.get("trajectory_fitted") or {}).get("rows", []) if r["test"] == 10 and r["vehicle"] == "v1"]
+    if not rows or not plain:
+        return ""
+    r, p = rows[0], plain[0]
+    return (f" With the lock-up of the Honda's front wheels free as well (3a, Day's procedure) its rest heading error "
+            f"goes from {_f(p['heading_deg'], 1, True)}° to {_f(r['heading_deg'], 1, True)}° and its range error from "
+            f"{_f(p['range_pct'])} % to {_f(r['range_pct'])} %: with a fitted impulse, a jammed front wheel supplies the "
+            "missing yaw moment, but the rest position is still not reached with the measured speeds.")
+
+
 def _limits(rep: dict[str, Any]) -> str:
     t = rep["tables"]
     return "\n".join([
@@ -505,7 +545,7 @@ def _limits(rep: dict[str, Any]) -> str:
         "(3a rule) cannot serve light and heavy damage alike.",
         "- **RICSAC 10**: with the measured speeds the engine cannot reproduce the Honda's rest heading within the "
         "bounds (3a fitted: the fit sits on several bounds and its δ_T is the largest); the blind fit then prefers "
-        "much lower speeds." + _runout_sentence(t),
+        "much lower speeds." + _runout_sentence(t) + _locks_sentence(t),
         "- **Vehicle data**: outlines, CG-to-bumper distances and inertias are CRASH3 category defaults; wheelbase, CG "
         "position, track and CG height are estimates; the crush-profile conventions (side of C1, sign of D) are "
         "assumed. The impulse point follows from these.",

@@ -92,6 +92,7 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
     if full:
         fitted = fitted_table(tests, settings, progress=say)
         tables["trajectory_fitted"] = fitted
+        tables["trajectory_fitted_locks"] = fitted_table(tests, settings, progress=say, wheel_locks=True)
         tables["blind"] = blind_table(tests, settings, fitted=fitted, only=blind_only, progress=say)
         tables["speed_profile"] = speed_profile_table(tests, settings, progress=say)
     else:
@@ -99,6 +100,7 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
         tables["trajectory_fitted"] = {"pending": why}
         tables["blind"] = {"pending": why}
         tables["speed_profile"] = {"pending": why}
+        tables["trajectory_fitted_locks"] = {"pending": why}
     say("table 3d: run-out from the measured separation states")
     tables["runout"] = runout_table(tests, settings, tables["trajectory_rule"]["post_impact_rolling_resistance"], progress=say)
     say("table 4: speeds from the separation velocities")

@@ -25,7 +25,7 @@ from .data import RicsacTest, TestVehicle
 from .frames import day_to_iso, day_to_vossou
 from .impulse_point import body_to_world, crush_centroid_body, plane_tangent_angle
 
-__all__ = ["Layout", "impulse_layout", "scenario", "trajectory_layout", "vehicle_spec"]
+__all__ = ["Layout", "damage_wheels", "impulse_layout", "scenario", "trajectory_layout", "vehicle_spec"]
 
 
 @dataclass(frozen=True)
@@ -117,6 +117,23 @@ def trajectory_layout(test: RicsacTest, speeds: tuple[float, float] | None = Non
         speeds = (v1.impact_speed, v2.impact_speed)
     return Layout("iso", poses, (poses[0][2], poses[1][2]), tuple(speeds), (float(point[0]), float(point[1])),
                   tangent, float(np.linalg.norm(p1 - p2)), False)
+
+
+def damage_wheels(vehicle: TestVehicle) -> list[int]:
+    """The wheels (0 FL, 1 FR, 2 RL, 3 RR) that the damage can jam: both wheels of the
+    damaged end for front or rear damage; for side damage the wheel of that side nearest the
+    damage centre (offset D along the side, from the CG; the axle positions are the database
+    estimates). One rule for every test (``settings.BlindSettings.damage_wheel_brake``)."""
+    face = vehicle.damage.face
+    if face == "front":
+        return [0, 1]
+    if face == "rear":
+        return [2, 3]
+    rec = load_database().get(vehicle.model)
+    a = float(rec.si("cg_to_front_axle"))
+    b = float(rec.si("wheelbase")) - a
+    front, rear = (1, 3) if face == "right" else (0, 2)
+    return [front if abs(a - vehicle.damage.offset) <= abs(-b - vehicle.damage.offset) else rear]
 
 
 def vehicle_spec(vehicle: TestVehicle, pose: tuple[float, float, float], speed: float, course_deg: float,

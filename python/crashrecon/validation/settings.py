@@ -99,6 +99,11 @@ class BlindSettings:
     steer_bound: float = math.radians(5.0)
     #: Post-impact rolling resistance of each vehicle.
     rolling_resistance_bounds: tuple[float, float] = (0.01, 0.3)
+    #: Table 3a (fitted, with lock-ups) only: brake factor (0 rolling ... 1 locked) of each
+    #: wheel the damage can jam (``scenario.damage_wheels``), as Day fitted SIMON's wheel
+    #: lock-ups to the test data. Not freed in 3b or 3c: with the speeds unknown as well, the
+    #: extra freedom leaves the speeds still less determined.
+    damage_wheel_brake: tuple[float, float] = (0.0, 1.0)
     #: 3b: prior SD of each post-impact rolling resistance around its leave-one-out mean (the
     #: median of the values fitted in 3a, speeds as measured, on the other tests). Our
     #: choice, of the order of the spread of those fitted values.

@@ -34,7 +34,7 @@ import numpy as np
 from .. import engine
 from .data import ROLES, RicsacTest
 from .frames import day_to_iso, iso_to_day, wrap_deg
-from .scenario import Layout, scenario, trajectory_layout
+from .scenario import Layout, damage_wheels, scenario, trajectory_layout
 from .settings import Settings
 from .stats import summary
 
@@ -248,7 +248,7 @@ def _free(layout: Layout, settings: Settings, *, speeds: bool, drag_prior: float
 
 
 def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_prior: float | None,
-                 start_speeds: tuple[float, float] | None = None) -> dict[str, Any]:
+                 start_speeds: tuple[float, float] | None = None, wheel_locks: bool = False) -> dict[str, Any]:
     from ..reconstruct import reconstruct
 
     f, b = settings.forward, settings.blind
@@ -260,7 +260,13 @@ def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_pri
                         layout.point, layout.tangent_deg, layout.centroid_gap, layout.placed)
     d0 = drag_prior if drag_prior is not None else f.post_impact_rolling_resistance or 0.05
     spec = _base_spec(test, layout, settings, restitution=f.restitution, friction=f.friction, drag=(d0, d0))
-    fit = reconstruct(spec, evidence=_evidence(test), free=_free(layout, settings, speeds=speeds, drag_prior=drag_prior),
+    free = _free(layout, settings, speeds=speeds, drag_prior=drag_prior)
+    if wheel_locks:
+        for i, r in enumerate(ROLES):
+            spec["vehicles"][i]["inputs"]["brake"] = [{"at": [0.0], "value": [0.0]} for _ in range(4)]
+            free += [{"path": f"vehicles[{i}].inputs.brake[{j}].value[0]", "bounds": list(b.damage_wheel_brake),
+                      "label": f"post-impact brake factor {ROLES[i]} wheel {j}"} for j in damage_wheels(test.vehicle(r))]
+    fit = reconstruct(spec, evidence=_evidence(test), free=free,
                       seed=b.seed, max_evals=b.budget, restarts=b.restarts, extend=b.extend, threads=b.threads)
     values = fit.values
     result = fit.result
@@ -271,15 +277,19 @@ def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_pri
             "solution_ranges": fit.solution_ranges}
 
 
-def fitted_table(tests: list[RicsacTest], settings: Settings, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """Table 3a with the unknown post-impact conditions fitted (speeds as measured)."""
+def fitted_table(tests: list[RicsacTest], settings: Settings, progress: Callable[[str], None] | None = None,
+                 *, wheel_locks: bool = False) -> dict[str, Any]:
+    """Table 3a with the unknown post-impact conditions fitted (speeds as measured);
+    ``wheel_locks``: the brake factors of the wheels the damage can jam are free too."""
     rows, fits = [], {}
     for t in trajectory_tests(tests):
         if progress:
-            progress(f"3a fitted: {t.id}")
-        out = _reconstruct(t, settings, speeds=False, drag_prior=None)
+            progress(f"3a fitted{' with lock-ups' if wheel_locks else ''}: {t.id}")
+        out = _reconstruct(t, settings, speeds=False, drag_prior=None, wheel_locks=wheel_locks)
         fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound")}
         fits[t.number]["valid_rest"] = [t.rest_valid(r)[0] for r in ROLES]
+        if wheel_locks:
+            fits[t.number]["damage_wheels"] = [damage_wheels(t.vehicle(r)) for r in ROLES]
         rows += _rows(t, out["errors"])
     return {"rows": rows, "summary": _summaries(rows), "fits": fits}
 
