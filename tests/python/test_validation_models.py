@@ -252,6 +252,20 @@ def test_spinning_car_with_locked_wheels_turns_exactly_the_coulomb_minimum():
     assert turn["free"] > bound
 
 
+def test_coulomb_minimum_weights_each_axle_lever_by_its_static_load():
+    # CG 1 m behind the front axle, 2 m ahead of the rear, zero tracks: the front axle carries
+    # 2/3 of the weight at lever 1 m, the rear 1/3 at 2 m, so M_max = μ m g · 4/3 m (a swap of
+    # the load shares would give 5/3 m)
+    from crashrecon.colm import G
+    from crashrecon.validation.limits import coulomb_min_rotation_deg
+
+    v = {"mass": 1000.0, "yaw_inertia": 1500.0, "cg_to_front_axle": 1.0, "wheelbase": 3.0,
+         "track_front": 0.0, "track_rear": 0.0}
+    expected = math.degrees(1500.0 * 2.0**2 / (2.0 * 0.8 * G * 1000.0 * 4.0 / 3.0))
+    assert coulomb_min_rotation_deg(v, 2.0, 0.8) == pytest.approx(expected, rel=1e-12)
+    assert coulomb_min_rotation_deg(v, -2.0, 0.8) == pytest.approx(expected, rel=1e-12)  # either sense
+
+
 def _with_rests(t, rests):
     """A copy of test ``t`` whose measured rests are ``rests`` (ISO poses, rad)."""
     import copy
@@ -306,7 +320,8 @@ def test_runout_starts_along_the_measured_separation_velocity_towards_the_measur
         assert spec["impacts"] == [] and spec["contact"]["enabled"] is False
         for i in roles:
             ini = spec["vehicles"][i]["initial"]
-            rest = day_to_iso(*(lambda p: (p.x, p.y, p.heading_deg))(t.day_pose(("v1", "v2")[i], "rest")))
+            p = t.day_pose(("v1", "v2")[i], "rest")
+            rest = day_to_iso(p.x, p.y, p.heading_deg)
             to_rest = math.degrees(math.atan2(rest[1] - ini["y"], rest[0] - ini["x"]))
             assert abs(wrap_deg(math.degrees(ini["course"]) - to_rest)) < 10.0, (number, i)
     table = runout_table(load_tests(), DEFAULT, 0.05, fit=False)

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from .. import engine
-from ..vehicles import load_database
+from ..colm import G
 from .data import ROLES, RicsacTest
 from .frames import wrap_deg
 from .scenario import trajectory_layout
@@ -44,8 +44,6 @@ from .settings import Settings
 from .trajectory import _base_spec, _evidence, _free, rest_errors, trajectory_tests
 
 __all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table"]
-
-G = 9.81
 
 
 # --------------------------------------------------------------------------------------------

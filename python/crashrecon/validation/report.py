@@ -82,7 +82,7 @@ def _headline(rep: dict[str, Any]) -> str:
                       if sb.get("shared_tests") else ""))
     prof = t.get("speed_profile") or {}
     if prof and not prof.get("pending"):
-        out.append(f"- **Table 3c (what limits 3b)**: holding the speeds at k × the measured ones, the best rest-pose fit lies at "
+        out.append("- **Table 3c (what limits 3b)**: holding the speeds at k × the measured ones, the best rest-pose fit lies at "
                    + ", ".join(f"k = {_f(r['k_best'], 1)} (RICSAC {r['test']})" for r in prof["tests"])
                    + f": a search that always found the best fit would still be off by mean {_f(prof['implied_mean_abs_pct'])} %, "
                    f"max {_f(prof['implied_max_abs_pct'])} %.")
@@ -268,6 +268,16 @@ _TRAJ_HEAD = ["vehicle", "L_act m", "Δxy m", "range %", "heading °", "SIMON ra
               "EDSMAC4 range %", "EDSMAC4 heading °"]
 
 
+def _drag_pair(v: dict[str, Any]) -> str:
+    """Fitted post-impact rolling resistance of both vehicles, ``v1 / v2``."""
+    return f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}"
+
+
+def _steer_pair(v: dict[str, Any]) -> str:
+    """Fitted post-impact steer of both vehicles, degrees, ``v1 / v2``."""
+    return " / ".join(_f(math.degrees(v.get(f"vehicles[{i}].inputs.steer.value[0]", math.nan)), 1, True) for i in (0, 1))
+
+
 def _param_label(path: str) -> str:
     """``vehicles[1].inputs.brake[2].value[0]`` → ``vehicles[1] brake[2]`` (short, unambiguous)."""
     return (path.replace("impacts[0].", "").replace(".inputs.steer.value[0]", " steer").replace(".inputs.", " ")
@@ -286,9 +296,8 @@ def _fitted_section(fit: dict[str, Any], title: str, intro: str, locks: bool = F
     for n, f in sorted(fit["fits"].items(), key=lambda kv: int(kv[0])):
         v = f["values"]
         row = [str(n), _f(100 * (f["delta_T"] or math.nan)), _f(v.get("impacts[0].restitution"), 3), _f(v.get("impacts[0].friction"), 2),
-               f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}",
-               f"{_f(math.degrees(v.get('vehicles[0].inputs.steer.value[0]', math.nan)), 1, True)} / "
-               f"{_f(math.degrees(v.get('vehicles[1].inputs.steer.value[0]', math.nan)), 1, True)}"]
+               _drag_pair(v),
+               _steer_pair(v)]
         if locks:
             names = ("FL", "FR", "RL", "RR")
             row.append(" / ".join(", ".join(f"{names[j]} {_f(v.get(f'vehicles[{i}].inputs.brake[{j}].value[0]'), 2)}" for j in wheels)
@@ -363,8 +372,8 @@ def _table3(t: dict[str, Any]) -> str:
         for n, f in sorted(blind["fits"].items(), key=lambda kv: int(kv[0])):
             v = f["values"]
             rows.append([str(n), _f(f.get("drag_prior_mean"), 3), _f(v.get("impacts[0].restitution"), 3), _f(v.get("impacts[0].friction"), 2),
-                         f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}",
-                         ", ".join(p for p in f["at_bound"]) or "–", str(f["simulations"])])
+                         _drag_pair(v),
+                         ", ".join(_param_label(p) for p in f["at_bound"]) or "–", str(f["simulations"])])
         out.append(_table(["test", "rolling-resistance prior", "ε", "μ", "rolling resistance v1 / v2", "at a bound", "simulations"], rows))
     out.append(_table3c(t))
     out.append(_table3d(t))
@@ -427,10 +436,9 @@ def _table3d(t: dict[str, Any]) -> str:
         for n, f in sorted(ro["fits"].items(), key=lambda kv: int(kv[0])):
             v = f["values"]
             rows.append([str(n), _f(100 * f["delta_T"]),
-                         f"{_f(v.get('vehicles[0].rolling_resistance'), 3)} / {_f(v.get('vehicles[1].rolling_resistance'), 3)}",
-                         f"{_f(math.degrees(v.get('vehicles[0].inputs.steer.value[0]', math.nan)), 1, True)} / "
-                         f"{_f(math.degrees(v.get('vehicles[1].inputs.steer.value[0]', math.nan)), 1, True)}",
-                         ", ".join(f["at_bound"]) or "–"])
+                         _drag_pair(v),
+                         _steer_pair(v),
+                         ", ".join(_param_label(p) for p in f["at_bound"]) or "–"])
         out.append(_table(["test", "fitted δ_T %", "rolling resistance v1 / v2", "steer v1 / v2 °", "at a bound"], rows))
     return "\n".join(out)
 

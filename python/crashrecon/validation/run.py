@@ -9,8 +9,8 @@ from typing import Any
 
 from .data import RicsacTest, default_directory, load_tests
 from .impulse_tables import consistency_table, impulse_table, speed_table, study_b_table
-from .settings import DEFAULT, Settings
 from .limits import runout_table, speed_profile_table
+from .settings import DEFAULT, Settings
 from .trajectory import blind_table, fitted_table, forward_rule_table
 
 __all__ = ["SCHEMA", "run_ricsac", "tracked_figures"]

@@ -265,7 +265,7 @@ def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_pri
         for i, r in enumerate(ROLES):
             spec["vehicles"][i]["inputs"]["brake"] = [{"at": [0.0], "value": [0.0]} for _ in range(4)]
             free += [{"path": f"vehicles[{i}].inputs.brake[{j}].value[0]", "bounds": list(b.damage_wheel_brake),
-                      "label": f"post-impact brake factor {ROLES[i]} wheel {j}"} for j in damage_wheels(test.vehicle(r))]
+                      "label": f"post-impact brake factor {r} wheel {j}"} for j in damage_wheels(test.vehicle(r))]
     fit = reconstruct(spec, evidence=_evidence(test), free=free,
                       seed=b.seed, max_evals=b.budget, restarts=b.restarts, extend=b.extend, threads=b.threads)
     values = fit.values
