@@ -754,6 +754,19 @@ class DeltaVEvidence(_Model):
     tolerance: Q("speed", gt=0) = Field(1.0, description="Tolerance.")
 
 
+class EnergyEvidence(_Model):
+    """An estimated deformation energy of one impact (crush analysis, e.g. CRASH3 from the
+    crush profiles: :mod:`crashrecon.crush`), compared with the kinetic energy the simulated
+    impulse dissipates; with ``vehicle``, with that vehicle's share (the engine splits the
+    dissipated energy as between two springs, ``crush_stiffness``)."""
+
+    label: Optional[str] = Field(None, description="What the evidence is.")
+    vehicle: Optional[Ref] = Field(None, description="Vehicle index (from 0) or name; none: the whole impact (both vehicles).")
+    impact: int = Field(0, ge=0, description="Simulated impact (index in time order, from 0).")
+    energy: Q("energy", ge=0, le=1e8) = Field(description="Deformation energy.")
+    tolerance: Q("energy", gt=0) = Field(description="Tolerance.")
+
+
 class Evidence(_Model):
     """What was found at the scene, each item with its tolerance. `simulate` compares the
     result with it; `reconstruct` fits the free parameters to it."""
@@ -764,6 +777,7 @@ class Evidence(_Model):
     tire_marks: list[TireMarkEvidence] = Field(default_factory=list, description="Tire-mark polylines.")
     speeds: list[SpeedEvidence] = Field(default_factory=list, description="Measured speeds.")
     delta_v: list[DeltaVEvidence] = Field(default_factory=list, description="Measured delta-v.")
+    energy: list[EnergyEvidence] = Field(default_factory=list, description="Deformation energy of an impact (crush analysis).")
 
 
 # --------------------------------------------------------------------------------------
@@ -1280,10 +1294,10 @@ def _check_references(data: dict) -> tuple[dict[tuple, int], list[Problem]]:
                 check(("impacts", i, "partner", "obstacle"), partner.get("obstacle"), obstacles, "obstacle")
     evidence = data.get("evidence")
     if isinstance(evidence, dict):
-        for section in ("rest", "positions", "tire_marks", "speeds", "delta_v"):
+        for section in ("rest", "positions", "tire_marks", "speeds", "delta_v", "energy"):
             items = evidence.get(section)
             for j, item in enumerate(items if isinstance(items, list) else []):
-                if isinstance(item, dict) and "vehicle" in item:
+                if isinstance(item, dict) and item.get("vehicle") is not None:
                     check(("evidence", section, j, "vehicle"), item["vehicle"], vehicles, "vehicle")
     return resolved, problems
 

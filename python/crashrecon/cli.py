@@ -217,7 +217,7 @@ def evidence_table(items: list[dict]) -> Table:
     for col in ("item", "residual", "tolerance", "error / tol", "ok"):
         et.add_column(col, justify="left" if col == "item" else "right")
     units = {"distance": ("m", 1.0), "heading": ("deg", math.degrees(1.0)),
-             "speed": ("km/h", 3.6), "delta_v": ("km/h", 3.6)}
+             "speed": ("km/h", 3.6), "delta_v": ("km/h", 3.6), "energy": ("kJ", 1e-3)}
     for item in items:
         res, tol = item["residual"], item["tolerance"]
         parts_r, parts_t = [], []
@@ -271,7 +271,7 @@ def check(
         sys.stdout.write(json.dumps(case_to_dict(case), indent=2, ensure_ascii=False) + "\n")
         return
     ev = case.evidence
-    n_evidence = sum(len(getattr(ev, s)) for s in ("impact_points", "rest", "positions", "tire_marks", "speeds", "delta_v"))
+    n_evidence = sum(len(getattr(ev, s)) for s in ("impact_points", "rest", "positions", "tire_marks", "speeds", "delta_v", "energy"))
     checked = "schema and core model checks" if core_available() else "schema checks (core not built: model checks skipped)"
     sys.stdout.write(
         f"ok: {case_path}: {len(case.vehicles)} vehicle(s), {len(case.obstacles)} obstacle(s), "
@@ -384,6 +384,7 @@ from .cli_web import register as _register_web; _register_web(app)  # noqa: E402
 from .cli_validate import register as _register_validate; _register_validate(app)  # noqa: E402, E702
 from .cli_sensitivity import register as _register_sensitivity; _register_sensitivity(app)  # noqa: E402, E702
 from .cli_reconstruct import register as _register_reconstruct; _register_reconstruct(app)  # noqa: E402, E702
+from .cli_crush import register as _register_crush; _register_crush(app)  # noqa: E402, E702
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -12,6 +12,7 @@ positions       as rest, at ``time`` or at the closest point of the CG path   as
 tire_marks      largest distance of a mark point from the wheel's path (m)    ``tolerance``
 speeds          simulated − measured speed (m/s)                              ``tolerance``
 delta_v         simulated − measured |Δv| (m/s)                               ``tolerance``
+energy          simulated − estimated deformation energy of the impact (J)   ``tolerance``
 ==============  ===========================================================  =============
 
 ``normalised_error`` is the largest |residual component| / tolerance, so an item is
@@ -147,6 +148,7 @@ KIND_OF_SECTION = {
     "tire_marks": "tire_mark",
     "speeds": "speed",
     "delta_v": "delta_v",
+    "energy": "energy",
 }
 
 
@@ -337,6 +339,26 @@ def compare_evidence(case: Case, result: Any) -> list[dict[str, Any]]:
         simulated = float(_get(body, "delta_v_magnitude"))
         item["simulated"] = {"delta_v": simulated}
         item["residual"]["delta_v"] = simulated - e.delta_v
+        items.append(_finish(item))
+
+    for j, e in enumerate(ev.energy):
+        item = _item("energy", j, e.label, e.vehicle)
+        item["measured"] = {"energy": e.energy, "impact": e.impact}
+        item["tolerance"]["energy"] = e.tolerance
+        impacts = list(_get(result, "impacts") or [])
+        if not 0 <= e.impact < len(impacts):
+            items.append(_not_evaluated(item, f"the simulation has no impact {e.impact}"))
+            continue
+        if e.vehicle is None:
+            simulated = float(_get(impacts[e.impact], "energy_dissipated"))
+        else:
+            body = _impact_body(result, e.impact, e.vehicle)
+            if body is None:
+                items.append(_not_evaluated(item, f"vehicle {e.vehicle} takes no part in a simulated impact {e.impact}"))
+                continue
+            simulated = float(_get(body, "deformation_energy"))
+        item["simulated"] = {"energy": simulated}
+        item["residual"]["energy"] = simulated - e.energy
         items.append(_finish(item))
     return items
 

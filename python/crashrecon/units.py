@@ -76,6 +76,12 @@ KINDS: dict[str, Kind] = {
         Kind("cornering_stiffness", "newton / radian", "N/rad",
              "[length] * [mass] / [time] ** 2", ("60000 N/rad", "1050 N/deg"),
              "a cornering stiffness"),
+        Kind("energy", "joule", "J", "[length] ** 2 * [mass] / [time] ** 2",
+             ("120 kJ", "88500 ft*lbf"), "an energy"),
+        Kind("crush_stiffness_a", "newton / meter", "N/m", "[mass] / [time] ** 2",
+             ("624 N/cm", "356 lbf/in"), "a crush stiffness A (force per width)"),
+        Kind("crush_stiffness_b", "newton / meter ** 2", "N/m²", "[mass] / [length] / [time] ** 2",
+             ("23 N/cm^2", "33 psi"), "a crush stiffness B (force per width per crush)"),
         Kind("dimensionless", "dimensionless", "", "", ("0.8", "50 %"), "a plain number"),
     )
 }

@@ -76,6 +76,28 @@ def test_impact_point_speed_and_delta_v():
     assert dv["residual"]["delta_v"] == pytest.approx(1.0) and dv["within_tolerance"]
 
 
+def test_energy_of_an_impact_and_of_one_vehicle():
+    result = straight_result()
+    result.impacts[0]["energy_dissipated"] = 50_000.0
+    result.impacts[0]["bodies"][0]["deformation_energy"] = 20_000.0
+    result.impacts[0]["bodies"][1]["deformation_energy"] = 30_000.0
+    case = case_with({"energy": [{"energy": "60 kJ", "tolerance": "5 kJ"},
+                                 {"vehicle": 1, "energy": "28 kJ", "tolerance": "4 kJ", "label": "CRASH3"},
+                                 {"impact": 2, "energy": "10 kJ", "tolerance": "1 kJ"}]})
+    total, share, missing = compare_evidence(case, result)
+    assert total["kind"] == "energy" and total["path"] == "evidence.energy[0]"
+    assert total["residual"]["energy"] == pytest.approx(-10_000.0)
+    assert total["normalised_error"] == pytest.approx(2.0) and total["within_tolerance"] is False
+    assert share["residual"]["energy"] == pytest.approx(2_000.0) and share["within_tolerance"]
+    assert missing["normalised_error"] is None and "no impact 2" in missing["note"]
+
+
+def test_energy_evidence_asks_for_an_energy():
+    with pytest.raises(Exception) as err:
+        case_with({"energy": [{"energy": "60 km/h", "tolerance": "5 kJ"}]})
+    assert "evidence.energy[0].energy" in str(err.value) and "an energy" in str(err.value)
+
+
 def test_intermediate_positions_with_and_without_time():
     case = case_with({"positions": [
         {"vehicle": 0, "position": [7.0, 0.3]},

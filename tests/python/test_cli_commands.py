@@ -236,3 +236,26 @@ def test_simulate_and_report_with_the_core(tmp_path):
     result = run("report", str(GOOD), "-o", str(report))
     assert result.exit_code == 0, result.output
     assert report.read_text().lstrip().lower().startswith("<!doctype html")
+
+
+def test_crush_energy_command_prints_energy_and_ees_in_si_from_any_units():
+    # RICSAC 1 Chevelle (Neades App. D): 34.2 kJ by the six-point formula
+    args = ("crush-energy", "--crush", "10, 14, 18, 26, 31, 38 cm", "--width", "117 cm", "--a", "624 N/cm", "--b", "23 N/cm^2")
+    result = run(*args, "--mass", "2096 kg")
+    assert result.exit_code == 0, result.output
+    assert "crush energy: 34.21 kJ" in result.stdout and "EES: 5.71 m/s" in result.stdout
+    doc = json.loads(run("crush-energy", "--crush", "0.1 0.14 0.18 0.26 0.31 0.38", "--width", "1.17", "--a", "62400",
+                         "--b", "230000", "--json").stdout)
+    assert doc["energy_j"] == pytest.approx(34_210, abs=5) and doc["ees_m_s"] is None
+
+
+@pytest.mark.parametrize("change, fragment", [
+    (("--crush", "10, 14, 18 cm"), "--crush: expected six crush depths C1..C6, got 3"),
+    (("--width", "117 km/h"), "--width: expected a length"),
+    (("--b", "23 N/cm"), "--b: expected a crush stiffness B"),
+    (("--pdof", "60 deg"), "--pdof: must be within ±45 deg"),
+])
+def test_crush_energy_command_rejects_bad_input_with_exit_2(change, fragment):
+    opts = {"--crush": "10, 14, 18, 26, 31, 38 cm", "--width": "117 cm", "--a": "624 N/cm", "--b": "23 N/cm^2"}
+    opts[change[0]] = change[1]
+    assert_user_error(run("crush-energy", *[x for kv in opts.items() for x in kv]), fragment)

@@ -102,6 +102,41 @@ def test_objective_batch_path_equals_the_evidence_comparison():
     assert np.allclose(a["J"], a["delta_T"] ** 2)
 
 
+def test_objective_batch_path_with_impact_energy_equals_the_evidence_comparison():
+    """Energy evidence of a whole impact is answered by the batch summaries' dissipated
+    energy: the fast path and the per-simulation path agree, and the energy term weighs
+    (its residual / tolerance) × c."""
+    sc = make_case(4)
+    truth = engine.simulate(compile_case(parse_case(sc.truth_case)))
+    data = sc.blind_case
+    e_true = truth.impacts[0]["energy_dissipated"]
+    assert e_true > 0
+    data["evidence"]["energy"] = [{"impact": 0, "energy": e_true, "tolerance": 0.2 * e_true, "label": "crush"}]
+    case = parse_case(data)
+    spec = compile_case(case)
+    params = resolve_free(case, spec)
+    fast = Objective(case, spec, params, threads=1)
+    assert fast.fast and len(fast.energy_items) == 1
+    slow = Objective(case, spec, params, threads=1)
+    slow.fast = False
+    rng = np.random.default_rng(1)
+    lo = np.array([p.lower for p in params])
+    hi = np.array([p.upper for p in params])
+    X = lo + rng.random((6, len(params))) * (hi - lo)
+    a, b = fast.evaluate(X), slow.evaluate(X)
+    assert np.allclose(a["J"], b["J"], rtol=1e-12, atol=1e-15)
+    assert np.allclose(a["max_normalised"], b["max_normalised"], rtol=1e-12)
+    # with one energy term among the pose terms J exceeds δ_T²·(poses)/(terms) by that term
+    n_pose = sum(1 + (e.heading is not None) for e in case.evidence.rest)
+    energy = [engine.simulate(fast.spec_at(x)).impacts[0]["energy_dissipated"] for x in X]
+    term = (fast.c * (np.array(energy) - e_true) / (0.2 * e_true)) ** 2
+    assert np.allclose(a["J"] * (n_pose + 1), a["delta_T"] ** 2 * n_pose + term, rtol=1e-9)
+    # one vehicle's share needs the impact records: the simulation path
+    data["evidence"]["energy"][0]["vehicle"] = 1
+    one = parse_case(data)
+    assert not Objective(one, compile_case(one), resolve_free(one, compile_case(one))).fast
+
+
 def test_objective_is_zero_at_the_truth_of_an_exact_case():
     case = parse_case(_skid_case())
     spec = compile_case(case)
@@ -155,6 +190,16 @@ def test_reconstruct_uses_every_evidence_kind_on_the_simulation_path(tmp_path):
     assert sections == {"rest", "speeds", "delta_v", "impact_points"}
     assert all(i["normalised_error"] is not None for i in fit.evidence["items"])
     assert not Objective(case, compile_case(case), fit.parameters).fast
+
+
+def test_objective_of_is_the_objective_the_fit_minimised():
+    case = parse_case(make_case(2).blind_case)
+    fit = reconstruct(case, seed=3, max_evals=150, restarts=0, polish_evals=20)
+    from crashrecon.reconstruct import objective_of
+
+    obj = objective_of(case)
+    assert [p.path for p in obj.params] == [p.path for p in fit.parameters]
+    assert obj.evaluate(fit.x[None, :])["J"][0] == pytest.approx(fit.objective, rel=1e-12)
 
 
 def test_reconstruct_writes_its_outputs(tmp_path):

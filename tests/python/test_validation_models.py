@@ -306,6 +306,58 @@ def test_speed_profile_of_engine_made_rests_is_smallest_at_the_true_speeds():
     assert min(by_k[0.8], by_k[1.2]) > 4 * by_k[1.0]
 
 
+def test_crush_energy_tolerance_is_calibrated_on_the_other_tests_only():
+    # Table 3e: the tolerance of a test's crush-energy evidence is the RMS relative error
+    # of the *other* tests' crush energies; the test's own error does not enter it
+    from crashrecon.validation.impulse_tables import consistency_table
+    from crashrecon.validation.trajectory import crush_energy_evidence
+
+    tests = load_tests()
+    cons = consistency_table(tests)
+    t3 = _test(3)
+    ev = crush_energy_evidence(t3, cons)
+    others = [r["crush_energy_diff_pct"] / 100 for r in cons["rows"] if r["in_statistics"] and r["test"] != 3]
+    assert ev["calibration_tests"] == len(others) == 5
+    assert ev["tolerance_rel"] == pytest.approx(math.sqrt(sum(x * x for x in others) / len(others)))
+    assert ev["energy"] == pytest.approx(sum(t3.vehicle(r).damage.crush_energy() for r in ("v1", "v2")))
+    for row in cons["rows"]:
+        if row["test"] == 3:
+            row["crush_energy_diff_pct"] = 500.0  # its own error: no effect on its own tolerance
+    assert crush_energy_evidence(t3, cons)["tolerance"] == pytest.approx(ev["tolerance"])
+    assert crush_energy_evidence(_test(6), cons)["tolerance"] > 2 * crush_energy_evidence(_test(6), consistency_table(tests))["tolerance"]
+
+
+def test_energy_evidence_lifts_the_speed_drag_degeneracy_of_a_rear_end_run_out():
+    # RICSAC 3 (a rear-end impact on a standing car) leaves the impact speed undetermined by
+    # the rest poses alone (Table 3c: δ_T within 1 point from k = 0.5 to 1.0). With rests
+    # made by the engine at the measured speed and the engine's own dissipated energy as
+    # evidence (±10 %), the blind fit finds the speed within 6 % (3.5 % when this was
+    # written); from the same rests alone it ends more than 10 % off (+28 %).
+    import dataclasses
+
+    from crashrecon import engine
+    from crashrecon.reconstruct.objective import set_spec_path
+    from crashrecon.validation.scenario import trajectory_layout
+    from crashrecon.validation.settings import DEFAULT
+    from crashrecon.validation.trajectory import _base_spec, _reconstruct
+
+    t = _test(3)
+    spec = _base_spec(t, trajectory_layout(t), DEFAULT, restitution=0.1, friction=1.0, drag=(0.05, 0.05))
+    for path, value in {"impacts[0].restitution": 0.2, "impacts[0].friction": 0.6,
+                        "vehicles[0].rolling_resistance": 0.05, "vehicles[1].rolling_resistance": 0.05}.items():
+        set_spec_path(spec, path, value)
+    truth = engine.simulate(spec)
+    made = _with_rests(t, truth.rest_poses)
+    energy = truth.impacts[0]["energy_dissipated"]
+    settings = dataclasses.replace(DEFAULT, blind=dataclasses.replace(DEFAULT.blind, budget=1200, restarts=0, extend=1.0))
+    out = _reconstruct(made, settings, speeds=True, drag_prior=0.1, crush_energy=(energy, 0.1 * energy))
+    speed = out["values"]["vehicles[0].initial.speed"]
+    assert speed == pytest.approx(t.vehicle("v1").impact_speed, rel=0.06)
+    assert abs(out["impact_energy"] - energy) < 0.1 * energy
+    alone = _reconstruct(made, settings, speeds=True, drag_prior=0.1)["values"]["vehicles[0].initial.speed"]
+    assert abs(alone - t.vehicle("v1").impact_speed) > 0.10 * t.vehicle("v1").impact_speed
+
+
 def test_runout_starts_along_the_measured_separation_velocity_towards_the_measured_rest():
     # Table 3d maps Vossou's separation velocities into the Day-based ISO frame; the two
     # sources are independent, so the mapped velocity must point from the impact position

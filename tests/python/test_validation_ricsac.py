@@ -3,7 +3,7 @@
 Runs ``crashrecon validate ricsac --quick --check docs/validation/ricsac.json`` (Tables 1,
 2, 3a rule, 4, 5; a few seconds) and fails if a tracked blind speed error is more than
 ``TOLERANCE_PP`` worse than in the committed report (issue 7). The optimizer tables (3a
-fitted, 3b blind, 3c speed profile; about 4 minutes) run with ``CRASHRECON_VALIDATION_FULL=1``, which
+fitted, 3b blind, 3c speed profile, 3e blind with crush energy; about 5 minutes) run with ``CRASHRECON_VALIDATION_FULL=1``, which
 ``scripts/test.sh`` (CI) sets.
 
 Tolerance: the run is deterministic (same inputs and seeds → the same numbers on one
@@ -67,3 +67,7 @@ def test_full_validation_does_not_regress():
     profiles = rep["tables"]["speed_profile"]["tests"]
     assert sorted(p["test"] for p in profiles) == [2, 3, 6, 10]
     assert all(any(abs(q["k"] - 1.0) < 1e-9 for q in p["points"]) for p in profiles)
+    # Table 3e: the blind speeds of the trajectory tests, each fit with its crush-energy evidence
+    energy = rep["tables"]["blind_energy"]
+    assert {(r["test"], r["vehicle"]) for r in energy["rows"]} == {(r["test"], r["vehicle"]) for r in rep["tables"]["blind"]["rows"]}
+    assert all(r["crush_energy_tolerance"] > 0 and r["impact_energy"] > 0 for r in energy["rows"])

@@ -362,6 +362,8 @@ def _quantity(key: str, value: Any) -> str:
         return f"{_num(value, 2)} m"
     if key in ("speed", "delta_v"):
         return f"{_num(value, 1, 3.6)} km/h"
+    if key == "energy":
+        return f"{_num(value, 1, 1e-3)} kJ"
     if key == "time":
         return f"{_num(value, 2)} s"
     if key == "impact" and isinstance(value, int):
@@ -377,7 +379,7 @@ def _quantities(values: Any) -> str:
     if not isinstance(values, Mapping) or not values:
         return "—"
     parts = [f"{escape(str(k).replace('_', ' '))} {_quantity(k, v)}" for k, v in values.items()
-             if v is not None or k in ("distance", "heading", "speed", "delta_v")]
+             if v is not None or k in ("distance", "heading", "speed", "delta_v", "energy")]
     return "<br>".join(parts) or "—"
 
 

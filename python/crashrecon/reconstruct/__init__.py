@@ -26,7 +26,7 @@ import numpy as np
 from .objective import FreeParameter, Objective, get_spec_path, set_spec_path, spec_case
 from .optimizer import FAILED, OptimizeResult, RaceResult, TracePoint, minimize, race
 
-__all__ = ["FreeParameter", "ReconstructionResult", "reconstruct", "resolve_free"]
+__all__ = ["FreeParameter", "ReconstructionResult", "objective_of", "reconstruct", "resolve_free"]
 
 
 # --------------------------------------------------------------------------------------
@@ -399,6 +399,15 @@ def _phase_best(phase: Any) -> float:
     return float(np.min(phase.f))
 
 
+def objective_of(case_or_spec: Any, *, evidence: Any = None, free: Sequence[Any] | None = None,
+                 threads: int | None = None) -> Objective:
+    """The objective :func:`reconstruct` minimises for these arguments (same normalisers),
+    to evaluate other points with: ``objective_of(...).evaluate(X)``."""
+    case, spec, is_case = _as_case(case_or_spec, evidence)
+    params = resolve_free(case, spec, free, spec_terms=not is_case)
+    return Objective(case, spec, params, threads=threads)
+
+
 def reconstruct(
     case_or_spec: Any,
     *,
@@ -437,7 +446,7 @@ def reconstruct(
     t0 = time.perf_counter()
     case, spec, is_case = _as_case(case_or_spec, evidence)
     params = resolve_free(case, spec, free, spec_terms=not is_case)
-    objective = Objective(case, spec, params, threads=threads)
+    objective = Objective(case, spec, params, threads=threads)  # as objective_of
     n = len(params)
     lower = np.array([p.lower for p in params])
     upper = np.array([p.upper for p in params])

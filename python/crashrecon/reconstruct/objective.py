@@ -14,7 +14,7 @@ rest poses in the fast path, from the same formulas on ``engine.batch`` summarie
   heading, s_min = 1 m, Δψ_min = 10°, equal weights. The normalisers are computed once,
   from the simulation at the starting point, so the scale of the objective does not move
   during the search (the reported δ_T of the fit is recomputed from the fit itself).
-* **Other evidence** (points of impact, tire marks, speeds, Δv): e_i = c · r_i / tol_i,
+* **Other evidence** (points of impact, tire marks, speeds, Δv, deformation energy): e_i = c · r_i / tol_i,
   where c is the median over the pose targets of tol_position / max(s_k, s_min), i.e. one
   tolerance of any item weighs as much as a rest position missed by its tolerance
   (c = 1 when the case has no pose evidence). An item that cannot be evaluated (the
@@ -26,7 +26,8 @@ rest poses in the fast path, from the same formulas on ``engine.batch`` summarie
 so that with pose evidence only, J = δ_T². Samples whose model is invalid or whose
 simulation fails get :data:`~crashrecon.reconstruct.optimizer.FAILED`.
 
-Evaluation: with only rest evidence a whole population is one ``engine.batch`` call;
+Evaluation: with only rest evidence (and energy evidence of whole impacts, from the
+summaries' dissipated energy) a whole population is one ``engine.batch`` call;
 evidence that needs histories or impact records runs ``engine.simulate`` per sample on a
 thread pool (the engine releases the GIL).
 """
@@ -174,7 +175,11 @@ class Objective:
                 self.column_param.append(j)
         ev = case.evidence
         self.rest_items = list(ev.rest)
+        #: energy items the batch summaries answer (a whole impact's dissipated energy)
+        self.energy_items = [e for e in ev.energy if e.vehicle is None]
         self.other_sections = [s for s in ("impact_points", "positions", "tire_marks", "speeds", "delta_v") if getattr(ev, s)]
+        if len(self.energy_items) < len(ev.energy):
+            self.other_sections.append("energy")
         #: True when every population goes through one engine.batch call
         self.fast = not self.other_sections
         #: recorded histories are needed (positions, tire marks, speeds at a time)
@@ -295,8 +300,16 @@ class Objective:
                 cols.append(signed / self.dpsi[k])
                 max_norm = np.maximum(max_norm, dpsi / e.tolerance.heading)
                 n_pose += 1
+        other_sq = np.zeros(len(X))
+        energy = np.asarray(out["energy"], dtype=float)
+        for e in self.energy_items:
+            sim = energy[:, e.impact] if energy.ndim == 2 and energy.shape[1] > e.impact else np.full(len(X), np.nan)
+            ratio = np.where(np.isfinite(sim), (sim - e.energy) / e.tolerance, UNEVALUATED)
+            other_sq += (self.c * ratio) ** 2
+            cols.append(self.c * ratio)
+            max_norm = np.maximum(max_norm, np.abs(ratio))
         residuals = np.column_stack(cols) if cols else np.zeros((len(X), 0))
-        return self._finish(pose_sq, n_pose, np.zeros(len(X)), 0, X, max_norm, status, residuals)
+        return self._finish(pose_sq, n_pose, other_sq, len(self.energy_items), X, max_norm, status, residuals)
 
     def terms_of(self, items: list[dict[str, Any]]) -> tuple[float, int, float, int, float, list[float]]:
         """(Σ pose², pose terms, Σ other², other terms, max normalised error, residual

@@ -393,6 +393,8 @@ def _term_text(t: dict[str, Any], names: Sequence[str]) -> str:
         return f"{t['label']}: rest position ± {t['sigma_xy']:.2f} m (1σ per coordinate){h}"
     if t["kind"] == "delta_v":
         return f"{t['label']}: Δv {3.6 * t['value']:.1f} ± {3.6 * t['sigma']:.1f} km/h (1σ)"
+    if t["kind"] == "energy":
+        return f"{t['label']}: deformation energy {t['value'] / 1000:.1f} ± {t['sigma'] / 1000:.1f} kJ (1σ)"
     if t["kind"] == "speed":
         return f"{t['label']}: speed {3.6 * t['value']:.1f} ± {3.6 * t['sigma']:.1f} km/h (1σ)"
     return f"{t['label']}: point of impact ± {t['sigma']:.2f} m (1σ per coordinate)"

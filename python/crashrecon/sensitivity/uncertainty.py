@@ -323,6 +323,12 @@ def evidence_terms(prepared: PreparedCase, k_sigma: float) -> tuple[list[dict[st
             continue
         used.append({"kind": "delta_v", "index": j, "impact": e.impact, "body": body, "value": e.delta_v,
                      "sigma": e.tolerance / k_sigma, "label": e.label or f"Δv of {prepared.vehicle_names[e.vehicle]}"})
+    for j, e in enumerate(ev.energy):
+        if e.vehicle is not None:
+            unused.append(f"evidence.energy[{j}]: one vehicle's share of the energy is not in the batch summaries")
+            continue
+        used.append({"kind": "energy", "index": j, "impact": e.impact, "value": e.energy,
+                     "sigma": e.tolerance / k_sigma, "label": e.label or f"deformation energy of impact {e.impact + 1}"})
     for j, e in enumerate(ev.speeds):
         at_start = (e.time is not None and e.time == 0.0) or (e.impact == 0 and frame is not None and frame.starts_at_impact)
         if not at_start:
@@ -357,6 +363,10 @@ def normalised_residuals(t: dict[str, Any], scene: Scene, out: dict[str, Any]) -
         k = t["impact"]
         dv = out["delta_v"][:, k, t["body"]] if out["delta_v"].shape[1] > k else np.full(n, np.nan)
         return [(dv - t["value"]) / t["sigma"]]
+    if t["kind"] == "energy":
+        k = t["impact"]
+        energy = out["energy"][:, k] if out["energy"].shape[1] > k else np.full(n, np.nan)
+        return [(energy - t["value"]) / t["sigma"]]
     if t["kind"] == "speed":
         return [(scene.get(f"vehicles[{t['vehicle']}].initial.speed") - t["value"]) / t["sigma"]]
     p = t["position"]

@@ -84,6 +84,18 @@ class Damage:
     length: float
     offset: float
     crush: tuple[float, ...]
+    #: CRASH3 crush stiffness A (N/m) and B (N/m²) of the face, None where the file has none
+    stiffness_a: float | None = None
+    stiffness_b: float | None = None
+
+    def crush_energy(self) -> float | None:
+        """CRASH3 crush energy of the profile, J (:mod:`crashrecon.crush`, no PDOF
+        correction), None without stiffness coefficients."""
+        if self.stiffness_a is None or self.stiffness_b is None:
+            return None
+        from ..crush import Stiffness, crush_energy
+
+        return crush_energy(self.crush, self.length, Stiffness(self.stiffness_a, self.stiffness_b))
 
 
 @dataclass(frozen=True)
@@ -270,6 +282,8 @@ def _vehicle(doc: dict[str, Any], role: str, where: str) -> TestVehicle:
             length=_number(doc, f"{p}.damage.length_L", where),
             offset=_number(doc, f"{p}.damage.offset_D", where),
             crush=tuple(float(c) for c in crush),
+            stiffness_a=_number(doc, f"{p}.damage.stiffness_A", where) if "stiffness_A" in dmg else None,
+            stiffness_b=_number(doc, f"{p}.damage.stiffness_B", where) if "stiffness_B" in dmg else None,
         ),
         impact_speed=_number(doc, f"{p}.impact_speed", where),
         impact_speed_choice=str(speed.get("chosen", "")),

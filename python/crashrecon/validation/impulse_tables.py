@@ -113,6 +113,11 @@ def consistency_table(tests: list[RicsacTest]) -> dict[str, Any]:
             "energy_initial": t_i, "energy_separation": t_f, "energy_loss": t_i - t_f,
             "energy_gain": t_f > t_i,
         }
+        crush = [t.vehicle(r).damage.crush_energy() for r in ROLES]
+        if all(c is not None for c in crush):
+            # CRASH3 energy of the two crush profiles against the measured loss
+            row["crush_energy"] = float(sum(crush))
+            row["crush_energy_diff_pct"] = 100.0 * (row["crush_energy"] - row["energy_loss"]) / row["energy_loss"]
         if t.has_brach:
             row["brach_initial_energy"] = t.brach("initial_system_energy")
             row["brach_energy_loss"] = t.brach("experimental_energy_loss")
@@ -139,6 +144,7 @@ def consistency_table(tests: list[RicsacTest]) -> dict[str, Any]:
             "momentum_residual_pct_of_sum": summary(r["momentum_residual_pct_of_sum"] for r in stat),
             "momentum_residual_pct_of_total": summary(r["momentum_residual_pct_of_total"] for r in stat),
             "energy_loss_diff_pct": summary(r.get("energy_loss_diff_pct") for r in stat),
+            "crush_energy_diff_pct": summary(r.get("crush_energy_diff_pct") for r in stat),
             "delta_v_vs_brach_smith_pct": summary(r.get("brach_smith_2002_diff_pct") for r in vrows if r["in_statistics"]),
             "delta_v_vs_mchenry_pct": summary(r.get("mchenry_1997_diff_pct") for r in vrows if r["in_statistics"]),
         },

@@ -86,6 +86,11 @@ def _headline(rep: dict[str, Any]) -> str:
                    + ", ".join(f"k = {_f(r['k_best'], 1)} (RICSAC {r['test']})" for r in prof["tests"])
                    + f": a search that always found the best fit would still be off by mean {_f(prof['implied_mean_abs_pct'])} %, "
                    f"max {_f(prof['implied_max_abs_pct'])} %.")
+    be = t.get("blind_energy") or {}
+    if be and not be.get("pending"):
+        s = be["summary"]["error_pct"]
+        out.append(f"- **Table 3e (3b with the crush energy as evidence too)**: mean |error| {_f(s['mean_abs'])} %, "
+                   f"max |error| {_f(s['max_abs'])} % over {s['n']} vehicles.")
     s4 = t["speeds"]["summary"]
     out.append(f"- **Table 4 (blind impact speeds from the separation velocities)**: engine mean |error| "
                f"{_f(s4['engine_error_pct']['mean_abs'])} %, max {_f(s4['engine_error_pct']['max_abs'])} %; plain COLM on the same data "
@@ -171,6 +176,9 @@ def _settings_section(rep: dict[str, Any]) -> str:
         f"vehicles ∈ [{_f(b['speed_bounds'][0], 1)}, {_f(b['speed_bounds'][1], 1)}] m/s (start {_f(b['start_speed'], 1)} m/s and the COLM windows of the rest evidence) "
         f"and a truncated-normal prior on each rolling resistance (SD {_f(b['drag_prior_sd'], 2)}) centred on the median of the values fitted in 3a "
         "for the *other* tests (leave one out). A car standing still at impact is known to stand (RICSAC 3's Pinto).",
+        "- **3e**: as 3b, plus the CRASH3 crush energy of both vehicles as evidence on the first impulse's dissipated "
+        "energy, its tolerance the leave-one-out RMS relative error of the crush energy on the other tests (Table 1); "
+        "the fit is the better (lower objective) of its own search and the 3b fit.",
         f"- **Table 4**: speeds ∈ [{_f(sf['speed_bounds'][0], 1)}, {_f(sf['speed_bounds'][1], 1)}] m/s, ε ∈ [{_f(sf['restitution_bounds'][0], 2)}, "
         f"{_f(sf['restitution_bounds'][1], 2)}], μ ∈ [{_f(sf['friction_bounds'][0], 2)}, {_f(sf['friction_bounds'][1], 2)}], impulse point ± "
         f"{_f(sf['point_offset_bound'], 2)} m per axis around the rule point, least squares from {len(sf['start_speeds'])} starts; 95 % intervals (±1.96 σ, first order) from σ = {_f(sf['sigma_velocity'], 2)} m/s per separation velocity "
@@ -184,20 +192,24 @@ def _table1(t: dict[str, Any]) -> str:
     out = ["## Table 1 — data consistency (the floor of Tables 2 and 4)\n",
            "Measured pre-impact and separation velocities (Vossou & Koulocheris 2018, Table 1) with the test masses "
            "and inertias. Momentum residual = |Σ m v′ − Σ m v|, as a percentage of Σ m|v| and of |Σ m v|; energy "
-           "loss against Brach 1987's experimental energy loss (same tests).\n"]
+           "loss against Brach 1987's experimental energy loss (same tests). *Crush*: the CRASH3 crush energy of both "
+           "vehicles' residual crush profiles with the App. D stiffness coefficients A, B (`crashrecon.crush`, no PDOF "
+           "correction), against the measured loss — what an energy (EES) estimate from the damage would have given.\n"]
     rows = []
     for r in c["rows"]:
         rows.append([f"{r['test']}{'' if r['in_statistics'] else ' †'}", _f(r["momentum_residual_x"], 0), _f(r["momentum_residual_y"], 0),
                      _f(r["momentum_residual_pct_of_sum"]), _f(r["momentum_residual_pct_of_total"]),
                      _f(r["energy_initial"] / 1e3), _f(r["energy_separation"] / 1e3), _f(r["energy_loss"] / 1e3),
-                     _f((r.get("brach_energy_loss") or math.nan) / 1e3), _f(r.get("energy_loss_diff_pct"), 1, True)])
+                     _f((r.get("brach_energy_loss") or math.nan) / 1e3), _f(r.get("energy_loss_diff_pct"), 1, True),
+                     _f((r.get("crush_energy") or math.nan) / 1e3), _f(r.get("crush_energy_diff_pct"), 1, True)])
     out.append(_table(["test", "ΔP_x N·s", "ΔP_y N·s", "|ΔP| % of Σm|v|", "|ΔP| % of |P|", "T kJ", "T′ kJ", "loss kJ",
-                       "Brach loss kJ", "loss diff %"], rows))
+                       "Brach loss kJ", "loss diff %", "crush kJ", "crush diff %"], rows))
     s = c["summary"]
     out.append(_table(["summary (tests in statistics)", "mean", "SD", "mean |e|", "max |e| (n)"], [
         ["momentum residual, % of Σ m|v|"] + _stat_cells(s["momentum_residual_pct_of_sum"]),
         ["momentum residual, % of |P|"] + _stat_cells(s["momentum_residual_pct_of_total"]),
         ["energy loss vs Brach 1987, %"] + _stat_cells(s["energy_loss_diff_pct"]),
+        ["crush energy (CRASH3) vs measured loss, %"] + _stat_cells(s.get("crush_energy_diff_pct")),
     ]))
     rows = []
     for r in c["delta_v_rows"]:
@@ -377,6 +389,7 @@ def _table3(t: dict[str, Any]) -> str:
         out.append(_table(["test", "rolling-resistance prior", "ε", "μ", "rolling resistance v1 / v2", "at a bound", "simulations"], rows))
     out.append(_table3c(t))
     out.append(_table3d(t))
+    out.append(_table3e(t))
     return "\n".join(out)
 
 
@@ -441,6 +454,65 @@ def _table3d(t: dict[str, Any]) -> str:
                          ", ".join(_param_label(p) for p in f["at_bound"]) or "–"])
         out.append(_table(["test", "fitted δ_T %", "rolling resistance v1 / v2", "steer v1 / v2 °", "at a bound"], rows))
     return "\n".join(out)
+
+
+def _table3e(t: dict[str, Any]) -> str:
+    tab = t.get("blind_energy") or {"pending": "not in this report"}
+    out = ["### 3e — blind as 3b, with the crush energy as evidence too\n"]
+    if tab.get("pending"):
+        out.append(f"Pending: {tab['pending']}.\n")
+        return "\n".join(out)
+    out.append("As 3b, and the energy the first impulse dissipates is compared with the CRASH3 crush energy of both "
+               "vehicles (Table 1's *crush* column), the energy estimate a reconstructionist has from the damage "
+               "profiles. Its tolerance is measured on the *other* tests (leave one out): the RMS relative error of "
+               "their crush energies against their measured energy loss (Table 1, tests in the statistics), times "
+               "this test's crush energy. One tolerance weighs as much as a rest position missed by its tolerance "
+               "(the objective's rule). The 3b fit is a candidate too: the fit is whichever of 3e's own search and "
+               "the 3b fit has the lower objective (second table).\n")
+    blind = {(r["test"], r["vehicle"]): r for r in (t.get("blind") or {}).get("rows", [])}
+    rows = []
+    for r in tab["rows"]:
+        b = blind.get((r["test"], r["vehicle"]), {})
+        label = _vehicle_label({**r, "valid_rest": True}) + ("" if r.get("valid_rest", True) else " (path to the box)")
+        rows.append([label, _f(r["measured"], 2), _f(r["estimated"], 2), _f(r["error_pct"], 1, True), _f(b.get("error_pct"), 1, True),
+                     f"{_f(r['crush_energy'] / 1e3)} ± {_f(r['crush_energy_tolerance'] / 1e3)}",
+                     _f((r.get("impact_energy") or math.nan) / 1e3), _f(r.get("range_pct")), _f(r.get("heading_deg"), 1, True),
+                     _f(100 * (r["delta_T"] or math.nan))])
+    out.append(_table(["vehicle", "measured m/s", "estimated m/s", "error %", "3b error %", "crush energy kJ", "fit's impulse energy kJ",
+                       "range %", "heading °", "δ_T %"], rows))
+    rows = [["with crush energy, speed error %"] + _stat_cells(tab["summary"]["error_pct"])]
+    blind_sum = ((t.get("blind") or {}).get("summary") or {}).get("error_pct")
+    if blind_sum:
+        rows.append(["3b (rest poses only), speed error %"] + _stat_cells(blind_sum))
+    out.append(_table(["summary", "mean", "SD", "mean |e|", "max |e| (n)"], rows))
+    rows = []
+    for n, f in sorted(tab["fits"].items(), key=lambda kv: int(kv[0])):
+        ce = f["crush_energy"]
+        rows.append([str(n), f"{_f(100 * ce['tolerance_rel'], 0)} % ({ce['calibration_tests']} tests)",
+                     _f(1e4 * f["search_objective"], 2), _f(1e4 * f.get("objective_at_3b", math.nan), 2), f["chosen"],
+                     ", ".join(_param_label(p) for p in f["at_bound"]) or "–", str(f["simulations"])])
+    out.append("Per test: the tolerance's calibration; the objective J (× 10⁴, with the energy term) of 3e's own "
+               "search and of the 3b fit, the lower of which is the 3e fit above. Close values mean the evidence does "
+               "not tell the two speed sets apart.\n")
+    out.append(_table(["test", "tolerance (leave one out)", "J of the 3e search ×10⁴", "J at the 3b fit ×10⁴", "fit",
+                       "at a bound of the search", "simulations"], rows))
+    return "\n".join(out)
+
+
+def _energy_sentence(t: dict[str, Any]) -> str:
+    c = (t.get("consistency") or {}).get("rows", [])
+    diffs = [r["crush_energy_diff_pct"] for r in c if r["in_statistics"] and r.get("crush_energy_diff_pct") is not None]
+    tab = t.get("blind_energy") or {}
+    if not diffs:
+        return ""
+    text = (f" An energy estimate from the damage does not settle it either: the CRASH3 crush energies with the App. D "
+            f"stiffness coefficients miss the measured energy loss by {_f(min(diffs), 0, True)} to {_f(max(diffs), 0, True)} % "
+            "(Table 1)")
+    if tab and not tab.get("pending"):
+        s = tab["summary"]["error_pct"]
+        text += (f", and as evidence in the blind fit (Table 3e) they give mean |error| {_f(s['mean_abs'])} %, max "
+                 f"{_f(s['max_abs'])} %")
+    return text + "."
 
 
 def _table4(t: dict[str, Any]) -> str:
@@ -549,8 +621,8 @@ def _limits(rep: dict[str, Any]) -> str:
         "(3a fitted); with the speeds unknown too, speed and drag trade off along the run-out, and the rest poses do "
         "not pin the speeds. " + _profile_sentence(t) + " Virtual CRASH (study A) took the post-impact rolling "
         "resistance of every wheel from the Summary Forms and matched the post-impact trajectories as well; here the "
-        "drag is calibrated on the other tests (a weak prior), which does not remove the ambiguity. One common rule "
-        "(3a rule) cannot serve light and heavy damage alike.",
+        "drag is calibrated on the other tests (a weak prior), which does not remove the ambiguity." + _energy_sentence(t)
+        + " One common rule (3a rule) cannot serve light and heavy damage alike.",
         "- **RICSAC 10**: with the measured speeds the engine cannot reproduce the Honda's rest heading within the "
         "bounds (3a fitted: the fit sits on several bounds and its δ_T is the largest); the blind fit then prefers "
         "much lower speeds." + _runout_sentence(t) + _locks_sentence(t),
@@ -594,7 +666,7 @@ def render_markdown(rep: dict[str, Any]) -> str:
         _table5(t),
         _limits(rep),
         f"## CI tracking\n\n`tests/python/test_validation_ricsac.py` reruns every table on every CI run (Tables 3a fitted, "
-        f"3b and 3c with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 4 minutes) and "
+        f"3b, 3c and 3e with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 5 minutes) and "
         f"fails if a tracked blind speed error (mean or max |error| of Tables 3b and 4) is more than "
         f"{_f(rep['tracking_tolerance_pp'], 1)} percentage points worse than in `ricsac.json`. Tracked figures: "
         + ", ".join(f"{k} = {_f(v, 2)}" for k, v in rep["tracked"].items()) + ".\n",

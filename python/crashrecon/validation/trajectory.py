@@ -21,6 +21,9 @@ of the rest statistics.
   optimizer, bounds and budget for every test (:class:`BlindSettings`). The post-impact
   rolling resistance has a prior calibrated without the test itself: the median of the
   values fitted in 3a (speeds as measured) on the *other* tests (leave one out).
+* **3e, blind with the crush energy** — as 3b, and the energy the first impulse dissipates
+  is compared with the CRASH3 crush energy of both vehicles (:mod:`crashrecon.crush`), with a
+  tolerance calibrated without the test itself (:func:`crush_energy_evidence`).
 """
 
 from __future__ import annotations
@@ -247,10 +250,10 @@ def _free(layout: Layout, settings: Settings, *, speeds: bool, drag_prior: float
     return free
 
 
-def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_prior: float | None,
-                 start_speeds: tuple[float, float] | None = None, wheel_locks: bool = False) -> dict[str, Any]:
-    from ..reconstruct import reconstruct
-
+def _problem(test: RicsacTest, settings: Settings, *, speeds: bool, drag_prior: float | None,
+             wheel_locks: bool = False, crush_energy: tuple[float, float] | None = None
+             ) -> tuple[Layout, dict[str, Any], dict[str, Any], list[dict[str, Any]]]:
+    """(layout, spec, evidence, free) of one fit of Tables 3a fitted, 3b and 3e."""
     f, b = settings.forward, settings.blind
     layout = trajectory_layout(test)
     if speeds:
@@ -266,12 +269,29 @@ def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_pri
             spec["vehicles"][i]["inputs"]["brake"] = [{"at": [0.0], "value": [0.0]} for _ in range(4)]
             free += [{"path": f"vehicles[{i}].inputs.brake[{j}].value[0]", "bounds": list(b.damage_wheel_brake),
                       "label": f"post-impact brake factor {r} wheel {j}"} for j in damage_wheels(test.vehicle(r))]
-    fit = reconstruct(spec, evidence=_evidence(test), free=free,
+    evidence = _evidence(test)
+    if crush_energy is not None:
+        energy, tolerance = crush_energy
+        evidence["energy"] = [{"impact": 0, "energy": energy, "tolerance": tolerance,
+                               "label": "crush energy of both vehicles (CRASH3)"}]
+    return layout, spec, evidence, free
+
+
+def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_prior: float | None,
+                 wheel_locks: bool = False, crush_energy: tuple[float, float] | None = None) -> dict[str, Any]:
+    from ..reconstruct import reconstruct
+
+    b = settings.blind
+    layout, spec, evidence, free = _problem(test, settings, speeds=speeds, drag_prior=drag_prior,
+                                            wheel_locks=wheel_locks, crush_energy=crush_energy)
+    fit = reconstruct(spec, evidence=evidence, free=free,
                       seed=b.seed, max_evals=b.budget, restarts=b.restarts, extend=b.extend, threads=b.threads)
     values = fit.values
     result = fit.result
     errs = rest_errors(test, layout, result.rest_poses, result.history)
-    return {"layout": layout, "values": values, "errors": errs, "delta_T": fit.delta_T,
+    impacts = list(result.impacts or [])
+    return {"layout": layout, "values": values, "errors": errs, "delta_T": fit.delta_T, "objective": fit.objective,
+            "impact_energy": float(impacts[0]["energy_dissipated"]) if impacts else None,
             "simulations": fit.simulations, "messages": fit.messages,
             "at_bound": [p["path"] for p in fit.as_dict()["parameters"] if p["at_bound"]],
             "solution_ranges": fit.solution_ranges}
@@ -351,6 +371,81 @@ def blind_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, A
                         "shared_vc_pct": summary(r["study_a"]["vc_speed_pct"] for r in shared),
                         "shared_tests": sorted({r["test"] for r in shared})},
             "study_a": _study_a_summary(tests)}
+
+
+def crush_energy_evidence(test: RicsacTest, consistency: dict[str, Any]) -> dict[str, Any] | None:
+    """Table 3e's energy evidence of ``test``: the CRASH3 crush energy of both vehicles,
+    with the tolerance of that estimate measured on the *other* tests: the RMS relative
+    error of their crush energies against their measured energy loss (Table 1, tests in
+    the statistics, leave one out) times this test's crush energy."""
+    crush = [test.vehicle(r).damage.crush_energy() for r in ROLES]
+    if any(c is None for c in crush):
+        return None
+    others = [r["crush_energy_diff_pct"] for r in consistency["rows"]
+              if r["in_statistics"] and r["test"] != test.number and r.get("crush_energy_diff_pct") is not None]
+    if not others:
+        return None
+    rel = math.sqrt(sum((x / 100.0) ** 2 for x in others) / len(others))
+    energy = float(sum(crush))
+    return {"energy": energy, "tolerance": rel * energy, "tolerance_rel": rel, "calibration_tests": len(others)}
+
+
+def blind_energy_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, Any],
+                       consistency: dict[str, Any], blind: dict[str, Any] | None = None,
+                       progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Table 3e: Table 3b with the crush energy of the impact as one more evidence item
+    (:func:`crush_energy_evidence`), everything else as in 3b. With ``blind`` (Table 3b),
+    the 3b fit is a candidate too: the fit is whichever of the two has the lower objective
+    J (3e's), and both J are reported, so that the evidence's effect is told from the
+    search's."""
+    from ..evidence import evaluate_evidence
+    from ..reconstruct import objective_of
+
+    rows, fits = [], {}
+    for t in trajectory_tests(tests):
+        ev = crush_energy_evidence(t, consistency)
+        if ev is None:
+            continue
+        if progress:
+            progress(f"3e blind with crush energy: {t.id}")
+        prior = drag_prior(fitted, t.number)
+        out = _reconstruct(t, settings, speeds=True, drag_prior=prior, crush_energy=(ev["energy"], ev["tolerance"]))
+        fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound", "impact_energy", "objective")}
+        fits[t.number].update(crush_energy=ev, drag_prior_mean=prior)
+        fits[t.number].update(chosen="3e search", search_objective=out["objective"])
+        b_fit = ((blind or {}).get("fits") or {}).get(t.number)
+        if b_fit is not None:
+            layout, spec, evidence, free = _problem(t, settings, speeds=True, drag_prior=prior,
+                                                    crush_energy=(ev["energy"], ev["tolerance"]))
+            obj = objective_of(spec, evidence=evidence, free=free, threads=settings.blind.threads)
+            x = np.array([b_fit["values"][p.path] for p in obj.params])
+            j_3b = float(obj.evaluate(x[None, :])["J"][0])
+            fits[t.number]["objective_at_3b"] = j_3b
+            if j_3b < out["objective"]:
+                result = obj.simulate(x)
+                impacts = list(result.impacts or [])
+                out = {**out, "values": dict(b_fit["values"]), "objective": j_3b,
+                       "errors": rest_errors(t, layout, result.rest_poses, result.history),
+                       "delta_T": evaluate_evidence(obj.case, result)["trajectory_error"]["delta_T"],
+                       "impact_energy": float(impacts[0]["energy_dissipated"]) if impacts else None}
+                fits[t.number].update({k: out[k] for k in ("values", "delta_T", "impact_energy", "objective")},
+                                      chosen="3b fit")
+        for i, r in enumerate(ROLES):
+            v = t.vehicle(r)
+            path = f"vehicles[{i}].initial.speed"
+            if path not in out["values"]:
+                continue
+            est = out["values"][path]
+            e = out["errors"][r]
+            rows.append({"test": t.number, "vehicle": r, "name": v.name, "in_statistics": t.in_statistics,
+                         "measured": v.impact_speed, "estimated": est,
+                         "error_pct": 100.0 * (est - v.impact_speed) / v.impact_speed,
+                         "range_pct": e.get("range_pct"), "heading_deg": e.get("heading_deg"),
+                         "valid_rest": e.get("valid_rest", True), "delta_T": out["delta_T"],
+                         "crush_energy": ev["energy"], "crush_energy_tolerance": ev["tolerance"],
+                         "impact_energy": out["impact_energy"]})
+    stat = [r for r in rows if r["in_statistics"]]
+    return {"rows": rows, "fits": fits, "summary": {"error_pct": summary(r["error_pct"] for r in stat)}}
 
 
 def _study_a(test: RicsacTest, role: str) -> dict[str, Any] | None:

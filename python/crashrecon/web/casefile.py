@@ -59,6 +59,7 @@ DEFAULT_UNITS = {
     "acceleration": "m/s^2",
     "inertia": "kg m^2",
     "cornering_stiffness": "N/rad",
+    "energy": "kJ",
     "dimensionless": "",
 }
 
@@ -66,7 +67,7 @@ DEFAULT_UNITS = {
 _RESOLUTION = {
     "length": 1e-3, "speed": 1e-3, "angle": 1e-5, "angular_velocity": 1e-4, "time": 1e-4,
     "mass": 1e-2, "force": 1e-1, "acceleration": 1e-3, "inertia": 1e-1,
-    "cornering_stiffness": 1.0, "dimensionless": 1e-5,
+    "cornering_stiffness": 1.0, "energy": 1.0, "dimensionless": 1e-5,
 }
 
 _UNIT_OF = re.compile(r"^\s*[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?\s*(.*?)\s*$", re.S)

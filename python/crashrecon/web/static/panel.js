@@ -402,6 +402,10 @@ export class Panel {
         this.select("vehicle", `${base}.vehicle`, vehicleOptions),
         this.field("impact (index)", `${base}.impact`, "dimensionless", { commit: wholeNumber }),
         this.field("Δv", `${base}.delta_v`, "speed"), this.field("± Δv", `${base}.tolerance`, "speed")]],
+      ["energy", "deformation energy", (base) => [
+        this.select("vehicle", `${base}.vehicle`, [[null, "both (whole impact)"], ...vehicleOptions]),
+        this.field("impact (index)", `${base}.impact`, "dimensionless", { commit: wholeNumber }),
+        this.field("energy", `${base}.energy`, "energy"), this.field("± energy", `${base}.tolerance`, "energy")]],
     ];
     for (const [section, title, fields] of sections) {
       const items = Array.isArray(rawEv[section]) ? rawEv[section] : [];

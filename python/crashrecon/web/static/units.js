@@ -9,6 +9,7 @@ export const DISPLAY = {
   time: { unit: "s", factor: 1, digits: 3 },
   dimensionless: { unit: "", factor: 1, digits: 3 },
   mass: { unit: "kg", factor: 1, digits: 0 },
+  energy: { unit: "kJ", factor: 1000, digits: 1 },
 };
 
 // an SI value in display units (a number)

@@ -79,6 +79,20 @@ vehicles:
         printed: 5, 5, 4, 4, 5, 6 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 62400.0
+        unit: N/m
+        printed: 624 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 230000.0
+        unit: N/m^2
+        printed: 23 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     name_source:
       source: DAY2004
       at: Table 3; also VC_R3
@@ -210,6 +224,20 @@ vehicles:
         printed: 17, 17, 15, 13, 10, 8 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 68400.0
+        unit: N/m
+        printed: 684 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 280000.0
+        unit: N/m^2
+        printed: 28 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     name_source:
       source: DAY2004
       at: Table 3; also VC_R3

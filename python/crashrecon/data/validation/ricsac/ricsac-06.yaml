@@ -82,6 +82,20 @@ vehicles:
         printed: 1, 1, 3, 4, 4, 6 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 62400.0
+        unit: N/m
+        printed: 624 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 230000.0
+        unit: N/m^2
+        printed: 23 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     name_source:
       source: DAY2004
       at: Table 3; DAY1987 EDCRASH sample 'RICSAC Case No. 6 Chevelle vs Rabbit'
@@ -210,6 +224,20 @@ vehicles:
         printed: 10, 30, 45, 49, 43, 21 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 24600.0
+        unit: N/m
+        printed: 246 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 460000.0
+        unit: N/m^2
+        printed: 46 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     name_source:
       source: DAY2004
       at: Table 3

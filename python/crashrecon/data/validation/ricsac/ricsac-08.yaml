@@ -80,6 +80,20 @@ vehicles:
         printed: 7, 9, 0, 0, 0, 0 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 62400.0
+        unit: N/m
+        printed: 624 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 230000.0
+        unit: N/m^2
+        printed: 23 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     delta_v:
       brach_smith_2002:
         value: 6.97
@@ -197,6 +211,20 @@ vehicles:
         printed: 16, 21, 23, 15, 11, 2 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 25100.0
+        unit: N/m
+        printed: 251 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 350000.0
+        unit: N/m^2
+        printed: 35 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     delta_v:
       brach_smith_2002:
         value: 4.78

@@ -80,6 +80,20 @@ vehicles:
         printed: 18, 26, 36, 23, 23, 23 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 52800.0
+        unit: N/m
+        printed: 528 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 320000.0
+        unit: N/m^2
+        printed: 32 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     delta_v:
       brach_smith_2002:
         value: 12.83
@@ -203,6 +217,20 @@ vehicles:
         printed: 23, 17, 15, 13, 11, 1 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 25100.0
+        unit: N/m
+        printed: 251 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 350000.0
+        unit: N/m^2
+        printed: 35 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     name_source:
       source: DAY2004
       at: Table 3

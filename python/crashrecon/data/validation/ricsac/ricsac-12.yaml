@@ -79,6 +79,20 @@ vehicles:
         printed: 98, 88, 75, 66, 50, 36 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 45400.0
+        unit: N/m
+        printed: 454 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 300000.0
+        unit: N/m^2
+        printed: 30 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     delta_v:
       brach_smith_2002:
         value: 18.77
@@ -196,6 +210,20 @@ vehicles:
         printed: 100, 84, 73, 60, 49, 38 cm
         source: NEADES2011
         at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+      stiffness_A:
+        value: 62400.0
+        unit: N/m
+        printed: 624 N/cm
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
+      stiffness_B:
+        value: 230000.0
+        unit: N/m^2
+        printed: 23 N/cm^2
+        source: NEADES2011
+        at: Appendix D (raw RICSAC test data, from Jones & Baum via EDCRASH sample)
+        note: CRASH3 crush stiffness of the EDCRASH sample data (App. D); the same values recur for the vehicles of one size class, so a category value, not measured for this vehicle
     delta_v:
       brach_smith_2002:
         value: 11.26
