@@ -137,3 +137,22 @@ def test_posterior_flags_evidence_the_model_cannot_reproduce(tmp_path):
     paths = write_uncertainty(prepared, tmp_path, post=post, engine_version="test", case_sha256="x")
     md = paths["court_md"].read_text()
     assert "90 % probability" in md and "Caution" in md and "NOT reproduced" in md
+
+
+def test_energy_evidence_enters_the_likelihood_from_the_batch_energy():
+    """A whole impact's energy is a Gaussian term on the batch's dissipated energy (σ =
+    tolerance / k); one vehicle's share is not in the batch summaries and is listed unused."""
+    from crashrecon.sensitivity.uncertainty import evidence_terms, normalised_residuals
+
+    case, _ = synthetic_case(0)
+    data = case.model_dump(mode="json", by_alias=True, exclude_none=True)  # SI numbers re-parse as SI
+    data["evidence"]["energy"] = [{"impact": 0, "energy": 40_000.0, "tolerance": 8_000.0},
+                                  {"vehicle": 0, "impact": 0, "energy": 15_000.0, "tolerance": 5_000.0}]
+    prepared = prepare_case(parse_case(data))
+    used, unused = evidence_terms(prepared, k_sigma=2.0)
+    (term,) = [t for t in used if t["kind"] == "energy"]
+    assert term["sigma"] == pytest.approx(4_000.0) and term["value"] == 40_000.0
+    assert any(u.startswith("evidence.energy[1]") for u in unused)
+    out = {"status": np.zeros(3, dtype=np.int8), "energy": np.array([[40_000.0], [48_000.0], [np.nan]])}
+    (z,) = normalised_residuals(term, None, out)
+    assert z[:2] == pytest.approx([0.0, 2.0]) and np.isnan(z[2])
