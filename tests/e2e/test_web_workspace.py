@@ -355,3 +355,25 @@ def test_dragging_the_impulse_point_and_rotating_the_contact_plane(page, artifac
     page.evaluate("() => window.crashrecon.setTime(0.8)")
     shot(page, artifacts, "12-playback-0.8s")
     assert page.errors == []
+
+
+def test_energy_evidence_is_edited_in_kj_and_compared_with_the_impact(page, artifacts):
+    # an energy item (as `crashrecon crush-energy` gives it) on the open RICSAC-style case:
+    # the panel shows it in kJ, the result compares it with the simulated impact, and an
+    # edit typed in kJ is written to the file in kJ
+    page.evaluate("() => window.crashrecon.edit([{ op: 'append', path: 'evidence.energy', "
+                  "item: { label: 'CRASH3', energy: '98.8 kJ', tolerance: '40 kJ' } }])")
+    idle(page)
+    page.click('#tabs button[data-tab="evidence"]')
+    field = page.locator('#tab-evidence input[data-path="evidence.energy[0].energy"]')
+    assert field.input_value() == "98.8"
+    item = state(page, "s.result.evidence.items.find((it) => it.section === 'energy')")
+    assert item["residual"]["energy"] == pytest.approx(item["simulated"]["energy"] - 98_800.0)
+    assert item["normalised_error"] is not None
+    field.fill("80")
+    field.press("Enter")
+    idle(page)
+    shot(page, artifacts, "13-energy-evidence")
+    assert state(page, "s.raw.evidence.energy[0].energy") == "80 kJ"
+    assert state(page, "s.normalised.evidence.energy[0].energy") == pytest.approx(80_000.0)
+    assert page.errors == []
