@@ -81,23 +81,29 @@ def test_race_keeps_the_start_in_the_right_basin():
 # --------------------------------------------------------------------------------------
 
 
-def test_objective_batch_path_equals_the_evidence_comparison():
-    """The vectorised rest-pose objective (engine.batch) and the per-simulation one built on
-    compare_evidence give the same J."""
-    case = parse_case(make_case(4).blind_case)
+def _fast_path_equals_slow_path(case, seed):
+    """Evaluate 6 random points by engine.batch and by per-sample simulation; assert they
+    agree and return (fast objective, points, fast evaluation)."""
     spec = compile_case(case)
     params = resolve_free(case, spec)
     fast = Objective(case, spec, params, threads=1)
     assert fast.fast
     slow = Objective(case, spec, params, threads=1)
     slow.fast = False
-    rng = np.random.default_rng(0)
+    rng = np.random.default_rng(seed)
     lo = np.array([p.lower for p in params])
     hi = np.array([p.upper for p in params])
     X = lo + rng.random((6, len(params))) * (hi - lo)
     a, b = fast.evaluate(X), slow.evaluate(X)
     assert np.allclose(a["J"], b["J"], rtol=1e-12, atol=1e-15)
     assert np.allclose(a["max_normalised"], b["max_normalised"], rtol=1e-12)
+    return fast, X, a
+
+
+def test_objective_batch_path_equals_the_evidence_comparison():
+    """The vectorised rest-pose objective (engine.batch) and the per-simulation one built on
+    compare_evidence give the same J."""
+    fast, X, a = _fast_path_equals_slow_path(parse_case(make_case(4).blind_case), seed=0)
     # J = δ_T² with rest-pose evidence only
     assert np.allclose(a["J"], a["delta_T"] ** 2)
 
@@ -113,19 +119,8 @@ def test_objective_batch_path_with_impact_energy_equals_the_evidence_comparison(
     assert e_true > 0
     data["evidence"]["energy"] = [{"impact": 0, "energy": e_true, "tolerance": 0.2 * e_true, "label": "crush"}]
     case = parse_case(data)
-    spec = compile_case(case)
-    params = resolve_free(case, spec)
-    fast = Objective(case, spec, params, threads=1)
-    assert fast.fast and len(fast.energy_items) == 1
-    slow = Objective(case, spec, params, threads=1)
-    slow.fast = False
-    rng = np.random.default_rng(1)
-    lo = np.array([p.lower for p in params])
-    hi = np.array([p.upper for p in params])
-    X = lo + rng.random((6, len(params))) * (hi - lo)
-    a, b = fast.evaluate(X), slow.evaluate(X)
-    assert np.allclose(a["J"], b["J"], rtol=1e-12, atol=1e-15)
-    assert np.allclose(a["max_normalised"], b["max_normalised"], rtol=1e-12)
+    fast, X, a = _fast_path_equals_slow_path(case, seed=1)
+    assert len(fast.energy_items) == 1
     # with one energy term among the pose terms J exceeds δ_T²·(poses)/(terms) by that term
     n_pose = sum(1 + (e.heading is not None) for e in case.evidence.rest)
     energy = [engine.simulate(fast.spec_at(x)).impacts[0]["energy_dissipated"] for x in X]

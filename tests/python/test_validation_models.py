@@ -320,6 +320,8 @@ def test_crush_energy_tolerance_is_calibrated_on_the_other_tests_only():
     assert ev["calibration_tests"] == len(others) == 5
     assert ev["tolerance_rel"] == pytest.approx(math.sqrt(sum(x * x for x in others) / len(others)))
     assert ev["energy"] == pytest.approx(sum(t3.vehicle(r).damage.crush_energy() for r in ("v1", "v2")))
+    # the data files' stiffness is in SI: RICSAC 1 Chevelle, A = 624 N/cm, B = 23 N/cm² → 34.21 kJ
+    assert _test(1).vehicle("v1").damage.crush_energy() == pytest.approx(34_210, abs=10)
     for row in cons["rows"]:
         if row["test"] == 3:
             row["crush_energy_diff_pct"] = 500.0  # its own error: no effect on its own tolerance

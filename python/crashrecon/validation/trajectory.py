@@ -277,6 +277,12 @@ def _problem(test: RicsacTest, settings: Settings, *, speeds: bool, drag_prior: 
     return layout, spec, evidence, free
 
 
+def _first_impact_energy(result: Any) -> float | None:
+    """Energy the first impulse of a simulation dissipated, J (None without impacts)."""
+    impacts = list(result.impacts or [])
+    return float(impacts[0]["energy_dissipated"]) if impacts else None
+
+
 def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_prior: float | None,
                  wheel_locks: bool = False, crush_energy: tuple[float, float] | None = None) -> dict[str, Any]:
     from ..reconstruct import reconstruct
@@ -289,9 +295,8 @@ def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_pri
     values = fit.values
     result = fit.result
     errs = rest_errors(test, layout, result.rest_poses, result.history)
-    impacts = list(result.impacts or [])
     return {"layout": layout, "values": values, "errors": errs, "delta_T": fit.delta_T, "objective": fit.objective,
-            "impact_energy": float(impacts[0]["energy_dissipated"]) if impacts else None,
+            "impact_energy": _first_impact_energy(result),
             "simulations": fit.simulations, "messages": fit.messages,
             "at_bound": [p["path"] for p in fit.as_dict()["parameters"] if p["at_bound"]],
             "solution_ranges": fit.solution_ranges}
@@ -328,6 +333,23 @@ def drag_prior(fitted: dict[str, Any], exclude: int) -> float | None:
     return float(np.median(vals)) if vals else None
 
 
+def _speed_rows(test: RicsacTest, out: dict[str, Any]) -> list[dict[str, Any]]:
+    """One row per moving vehicle of a blind fit ``out``: estimated against measured impact
+    speed, and the rest errors of the fit."""
+    rows = []
+    for i, r in enumerate(ROLES):
+        path = f"vehicles[{i}].initial.speed"
+        if path not in out["values"]:
+            continue
+        v, est, e = test.vehicle(r), out["values"][path], out["errors"][r]
+        rows.append({"test": test.number, "vehicle": r, "name": v.name, "in_statistics": test.in_statistics,
+                     "measured": v.impact_speed, "estimated": est,
+                     "error_pct": 100.0 * (est - v.impact_speed) / v.impact_speed,
+                     "range_pct": e.get("range_pct"), "heading_deg": e.get("heading_deg"),
+                     "valid_rest": e.get("valid_rest", True), "delta_T": out["delta_T"]})
+    return rows
+
+
 def blind_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, Any] | None = None,
                 only: set[int] | None = None, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Table 3b: impact speeds reconstructed from the rest evidence (module doc).
@@ -347,21 +369,12 @@ def blind_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, A
         out = _reconstruct(t, settings, speeds=True, drag_prior=prior)
         fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound", "messages")}
         fits[t.number]["drag_prior_mean"] = prior
-        for i, r in enumerate(ROLES):
-            v = t.vehicle(r)
-            path = f"vehicles[{i}].initial.speed"
-            if path not in out["values"]:
-                continue
-            est = out["values"][path]
-            e = out["errors"][r]
-            within = (out["solution_ranges"] or {}).get("parameters", {}).get(path)
-            rows.append({"test": t.number, "vehicle": r, "name": v.name, "in_statistics": t.in_statistics,
-                         "measured": v.impact_speed, "speed_choice": v.impact_speed_choice,
-                         "estimated": est, "error_pct": 100.0 * (est - v.impact_speed) / v.impact_speed,
-                         "range_pct": e.get("range_pct"), "heading_deg": e.get("heading_deg"),
-                         "valid_rest": e.get("valid_rest", True), "delta_T": out["delta_T"],
-                         "within_tolerance_range": within,
-                         "study_a": _study_a(t, r)})
+        for row in _speed_rows(t, out):
+            path = f"vehicles[{ROLES.index(row['vehicle'])}].initial.speed"
+            row.update(speed_choice=t.vehicle(row["vehicle"]).impact_speed_choice,
+                       within_tolerance_range=(out["solution_ranges"] or {}).get("parameters", {}).get(path),
+                       study_a=_study_a(t, row["vehicle"]))
+            rows.append(row)
     stat = [r for r in rows if r["in_statistics"]]
     # like for like: the tests that Virtual CRASH (study A) reconstructed too
     shared = [r for r in stat if r.get("study_a")]
@@ -423,27 +436,14 @@ def blind_energy_table(tests: list[RicsacTest], settings: Settings, fitted: dict
             fits[t.number]["objective_at_3b"] = j_3b
             if j_3b < out["objective"]:
                 result = obj.simulate(x)
-                impacts = list(result.impacts or [])
                 out = {**out, "values": dict(b_fit["values"]), "objective": j_3b,
                        "errors": rest_errors(t, layout, result.rest_poses, result.history),
                        "delta_T": evaluate_evidence(obj.case, result)["trajectory_error"]["delta_T"],
-                       "impact_energy": float(impacts[0]["energy_dissipated"]) if impacts else None}
+                       "impact_energy": _first_impact_energy(result)}
                 fits[t.number].update({k: out[k] for k in ("values", "delta_T", "impact_energy", "objective")},
                                       chosen="3b fit")
-        for i, r in enumerate(ROLES):
-            v = t.vehicle(r)
-            path = f"vehicles[{i}].initial.speed"
-            if path not in out["values"]:
-                continue
-            est = out["values"][path]
-            e = out["errors"][r]
-            rows.append({"test": t.number, "vehicle": r, "name": v.name, "in_statistics": t.in_statistics,
-                         "measured": v.impact_speed, "estimated": est,
-                         "error_pct": 100.0 * (est - v.impact_speed) / v.impact_speed,
-                         "range_pct": e.get("range_pct"), "heading_deg": e.get("heading_deg"),
-                         "valid_rest": e.get("valid_rest", True), "delta_T": out["delta_T"],
-                         "crush_energy": ev["energy"], "crush_energy_tolerance": ev["tolerance"],
-                         "impact_energy": out["impact_energy"]})
+        rows += [{**row, "crush_energy": ev["energy"], "crush_energy_tolerance": ev["tolerance"],
+                  "impact_energy": out["impact_energy"]} for row in _speed_rows(t, out)]
     stat = [r for r in rows if r["in_statistics"]]
     return {"rows": rows, "fits": fits, "summary": {"error_pct": summary(r["error_pct"] for r in stat)}}
 
