@@ -650,6 +650,11 @@ class Contact(_Model):
     friction: Q("dimensionless", ge=0, le=2) = Field(0.5, description="Inter-body mu used for detected impacts.")
     point_offset: Point = Field((0.0, 0.0), description="Offset [x, y] added to the overlap centroid, world frame.")
     plane_angle: Optional[Q("angle", ge=-100 * math.pi, le=100 * math.pi)] = Field(None, description="Fixed contact-plane angle (world) instead of the one from the overlap geometry.")
+    secondary_point: Literal["centroid", "fastest_approach"] = Field(
+        "centroid",
+        description="Where a secondary impulse acts while the outlines still overlap after an impulse: the overlap centroid "
+                    "while it approaches (PC-Crash's rule), or the point of the overlap that approaches fastest, again until "
+                    "none approaches (a car swinging flat against a wall or another car is stopped at its leading corner).")
 
 
 class Simulation(_Model):

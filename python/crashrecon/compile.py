@@ -183,6 +183,7 @@ def compile_with_origins(case: Case) -> tuple[dict[str, Any], _Origins]:
             "friction": c.friction,
             "point_offset": _point(c.point_offset),
             "plane_angle": c.plane_angle,
+            "secondary_point": c.secondary_point,
         },
         "options": {
             "dt": s.dt,

@@ -377,3 +377,18 @@ def test_energy_evidence_is_edited_in_kj_and_compared_with_the_impact(page, arti
     assert state(page, "s.raw.evidence.energy[0].energy") == "80 kJ"
     assert state(page, "s.normalised.evidence.energy[0].energy") == pytest.approx(80_000.0)
     assert page.errors == []
+
+
+def test_choosing_where_secondary_impulses_act_is_written_to_the_case_and_resimulates(page, artifacts):
+    # the open T-bone case has automatic contact with secondary impulses; switching the rule
+    # writes the choice to the file and reruns the engine with it
+    page.click('#tabs button[data-tab="collision"]')
+    choice = page.locator('#tab-collision select[data-path="contact.secondary_point"]')
+    assert state(page, "s.normalised.contact.secondary_point") == "centroid"
+    choice.select_option(label="fastest-approaching point")
+    idle(page)
+    shot(page, artifacts, "14-secondary-point")
+    assert state(page, "s.raw.contact.secondary_point") == "fastest_approach"
+    assert state(page, "s.normalised.contact.secondary_point") == "fastest_approach"
+    assert state(page, "s.result.impacts.length") >= 1
+    assert page.errors == []

@@ -203,6 +203,9 @@ def test_defaults_equal_the_core_defaults():
     for field in ("penetration_time", "restitution", "friction"):
         assert spec["contact"][field] == default("ContactSpec", field)
     assert spec["contact"]["enabled"] is True
+    # the Rust enum's #[default] variant
+    assert set(ENUMS["SecondaryPoint"]) == {"centroid", "fastest_approach"}
+    assert spec["contact"]["secondary_point"] == "centroid"
     assert spec["options"]["dt"] == float(FNS["DEFAULT_DT"])
     for field in ("t_max", "record_interval", "rest_speed", "rest_yaw_rate"):
         assert spec["options"][field] == default("OptionsSpec", field), field

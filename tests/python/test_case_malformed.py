@@ -92,6 +92,7 @@ MALFORMED = [
     (setv("impacts[0].partner", {"obstacle": 3}), "impacts[0].partner.obstacle", "no obstacle 3"),
     (setv("contact.enabled", "no"), "contact.enabled", "true or false"),
     (setv("contact.penetration_time", "50 m"), "contact.penetration_time", "expected a time"),
+    (setv("contact.secondary_point", "middle"), "contact.secondary_point", "must be one of 'centroid' or 'fastest_approach'"),
     (setv("simulation.dt", 0), "simulation.dt", "must be >= 1e-05 s"),
     (setv("simulation.t_max", "1 h"), "simulation.t_max", "must be <= 600 s"),
     (setv("simulation", {"dt": "20 us", "t_max": "600 s"}), "simulation.dt", "too small for t_max"),

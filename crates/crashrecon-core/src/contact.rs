@@ -18,17 +18,24 @@ use crate::collision::{self, ImpactBody as CollisionBody, ImpactParams};
 use crate::geometry::{self, Vec2};
 use crate::model::Model;
 use crate::results::{Event, EventKind, ImpactBody, ImpactKind, ImpactRecord};
-use crate::spec::Partner;
+use crate::spec::{Partner, SecondaryPoint};
 use crate::state::State;
 use crate::step::Workspace;
 
-/// Approach speed at the overlap centroid above which bodies that still overlap after an
-/// impulse exchange a secondary impulse, m/s. Slower approaches (a few cm/s while the
-/// bodies rest against each other) would only add impulses of negligible Δv to the record.
-pub const SECONDARY_APPROACH_SPEED: f64 = 0.05;
+/// Approach speed at the secondary-impulse point above which bodies that still overlap
+/// after an impulse exchange a secondary impulse, m/s. Slower approaches (bodies resting
+/// against each other) would only add impulses of negligible Δv to the record; a few mm/s
+/// is slow enough that a car rolling along a wall with its heading a fraction of a degree
+/// into it does not creep through it (at 5 cm/s one crept 0.9 m into the wall in 100 s).
+pub const SECONDARY_APPROACH_SPEED: f64 = 0.005;
 
-/// Most impulses one pair may exchange before detection is switched off for it.
-pub const MAX_IMPULSES_PER_PAIR: u32 = 20;
+/// Most impulses one pair may exchange before detection is switched off for it (the
+/// bodies may then pass through each other; a diagnostic says so). A guard against
+/// pathological input, not a model limit: the impulses of a pair are at least
+/// `penetration_time` apart (up to [`SECONDARY_PASSES`] at one check), so a car scraping
+/// along a barrier for T seconds exchanges about T / `penetration_time` of them — 60 for a
+/// 3 s scrape at the default 0.05 s. (At 20, a car scraping along a wall went through it.)
+pub const MAX_IMPULSES_PER_PAIR: u32 = 2000;
 
 /// Phase of a pair of bodies.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -368,16 +375,63 @@ pub fn detect(
                 if !c.enabled || t - since + 0.5 * dt < c.penetration_time {
                     continue;
                 }
-                // secondary impact while still overlapping: only if the bodies approach
-                let b1 = collision_body(model, state, Partner::Vehicle(pair.vehicle));
-                let b2 = collision_body(model, state, pair.partner);
-                let point = ov.centroid + c.point_offset;
-                let tangent = c.plane_tangent.unwrap_or(ov.plane_tangent);
-                let n = oriented_normal(tangent, &b1, &b2, point);
-                if relative_velocity(&b1, &b2, point).dot(n) < -SECONDARY_APPROACH_SPEED {
-                    fire(model, state, pair, ov.centroid, ov.plane_tangent, impacts, events);
+                // secondary impact while still overlapping: only where the bodies approach
+                match c.secondary_point {
+                    SecondaryPoint::Centroid => {
+                        let point = ov.centroid + c.point_offset;
+                        if approach_speed(model, state, pair, point, ov.plane_tangent) < -SECONDARY_APPROACH_SPEED {
+                            fire(model, state, pair, ov.centroid, ov.plane_tangent, impacts, events);
+                        }
+                    }
+                    SecondaryPoint::FastestApproach => {
+                        secondary_fastest_approach(model, state, pair, scratch, impacts, events);
+                    }
                 }
             }
+        }
+    }
+}
+
+/// Normal relative velocity (u·n, negative while approaching) of a pair at `point`, with
+/// the contact-plane tangent `tangent` (or the fixed one of the contact options).
+fn approach_speed(model: &Model, state: &State, pair: &Pair, point: Vec2, tangent: Vec2) -> f64 {
+    let b1 = collision_body(model, state, Partner::Vehicle(pair.vehicle));
+    let b2 = collision_body(model, state, pair.partner);
+    let n = oriented_normal(model.contact.plane_tangent.unwrap_or(tangent), &b1, &b2, point);
+    relative_velocity(&b1, &b2, point).dot(n)
+}
+
+/// Most impulses one secondary check of [`SecondaryPoint::FastestApproach`] exchanges.
+pub const SECONDARY_PASSES: usize = 4;
+
+/// [`SecondaryPoint::FastestApproach`]: while some point of the overlap (a vertex or the
+/// centroid) approaches faster than [`SECONDARY_APPROACH_SPEED`], exchange an impulse at the
+/// fastest one, up to [`SECONDARY_PASSES`] times. The pair's outlines are in `scratch`.
+fn secondary_fastest_approach(
+    model: &Model,
+    state: &mut State,
+    pair: &mut Pair,
+    scratch: &ContactScratch,
+    impacts: &mut Vec<ImpactRecord>,
+    events: &mut Vec<Event>,
+) {
+    let Some(ov) = geometry::convex_overlap(&scratch.a, &scratch.b) else {
+        return;
+    };
+    let offset = model.contact.point_offset;
+    for _ in 0..SECONDARY_PASSES {
+        let fastest = ov
+            .polygon
+            .iter()
+            .copied()
+            .chain(std::iter::once(ov.centroid))
+            .map(|p| (p, approach_speed(model, state, pair, p + offset, ov.plane_tangent)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        match fastest {
+            Some((point, u_n)) if u_n < -SECONDARY_APPROACH_SPEED && pair.impulses < MAX_IMPULSES_PER_PAIR => {
+                fire(model, state, pair, point, ov.plane_tangent, impacts, events);
+            }
+            _ => return,
         }
     }
 }

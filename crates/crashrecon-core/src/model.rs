@@ -8,7 +8,8 @@ use crate::error::ModelError;
 use crate::geometry::{self, Vec2};
 use crate::inputs::{Sequence, VehicleInputs};
 use crate::spec::{
-    BrakeModel, DrivenAxle, OutlineSpec, Partner, ScenarioSpec, SequenceSpec, VehicleSpec, DEFAULT_ALPHA_MAX,
+    BrakeModel, DrivenAxle, OutlineSpec, Partner, ScenarioSpec, SecondaryPoint, SequenceSpec, VehicleSpec,
+    DEFAULT_ALPHA_MAX,
 };
 use crate::G;
 
@@ -176,6 +177,8 @@ pub struct ContactOptions {
     pub point_offset: Vec2,
     /// Fixed plane tangent (world) instead of the overlap geometry.
     pub plane_tangent: Option<Vec2>,
+    /// Where secondary impulses act.
+    pub secondary_point: SecondaryPoint,
 }
 
 /// Integration options, validated.
@@ -380,6 +383,7 @@ impl Model {
                 Some(a) => Some(Vec2::from_angle(finite("contact.plane_angle", a)?)),
                 None => None,
             },
+            secondary_point: c.secondary_point,
         };
 
         let mut impacts = Vec::with_capacity(spec.impacts.len());

@@ -321,6 +321,23 @@ pub struct ContactSpec {
     /// Fixed contact-plane angle (rad, world) instead of the one from the overlap geometry.
     #[serde(default)]
     pub plane_angle: Option<f64>,
+    /// Where a secondary impulse acts while the outlines still overlap after an impulse.
+    #[serde(default)]
+    pub secondary_point: SecondaryPoint,
+}
+
+/// Where a secondary impulse acts while two outlines still overlap after an impulse.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SecondaryPoint {
+    /// The overlap centroid, while it approaches (PC-Crash's procedure, SAE 960886).
+    #[default]
+    Centroid,
+    /// The point of the overlap (its vertices and centroid) that approaches fastest, again
+    /// until no point of the overlap approaches (at most [`crate::contact::SECONDARY_PASSES`]
+    /// times per check): a body swinging flat against another (a side slap) is stopped at
+    /// its leading corner, not only where the centroid moves.
+    FastestApproach,
 }
 
 /// Integration and stopping options.
@@ -430,6 +447,7 @@ impl Default for ContactSpec {
             friction: default_inter_friction(),
             point_offset: [0.0, 0.0],
             plane_angle: None,
+            secondary_point: SecondaryPoint::default(),
         }
     }
 }

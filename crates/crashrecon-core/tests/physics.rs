@@ -518,3 +518,46 @@ fn steering_wheel_angle_is_divided_by_the_steer_ratio() {
     }
     assert!(road[1] > 0.1, "a left steer turns left");
 }
+
+/// Deepest intrusion (m) of the outline of [`car`] beyond the wall face `y = face`, over
+/// the recorded samples with time in `during`.
+fn deepest_intrusion_beyond(r: &SimResult, face: f64, during: std::ops::RangeInclusive<f64>) -> f64 {
+    let h = &r.history.vehicles[0];
+    let corners = [(2.1, 0.9), (2.1, -0.9), (-2.4, 0.9), (-2.4, -0.9)];
+    (0..h.x.len())
+        .filter(|&k| during.contains(&r.history.time[k]))
+        .flat_map(|k| {
+            let (s, c) = h.heading[k].sin_cos();
+            corners.iter().map(move |&(bx, by)| h.y[k] + s * bx + c * by - face)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn a_car_grazing_a_wall_slides_along_it_and_never_passes_through() {
+    // A car grazes a wall (face y = 1.5 m) at 5–45°: after the first impulse the tires keep
+    // pushing it into the wall while it slides along, so the contact persists and secondary
+    // impulses hold it, one every penetration time, for seconds. However long the scrape
+    // lasts, the intrusion stays within 0.2 m of the crush of the first impulse (the tires
+    // push it in between two impulses), with either rule for the secondary impulse point.
+    for mode in ["centroid", "fastest_approach"] {
+        for angle_deg in [5.0_f64, 10.0, 20.0, 30.0, 45.0] {
+            for friction in [0.3, 0.8] {
+                let r = run(json!({
+                    "vehicles": [car(0.0, 0.0, angle_deg.to_radians(), 15.0)],
+                    "obstacles": [{"name": "wall", "polygon": [[-50.0, 1.5], [2000.0, 1.5], [2000.0, 3.0], [-50.0, 3.0]]}],
+                    "contact": {"enabled": true, "penetration_time": 0.05, "restitution": 0.1, "friction": friction,
+                                "secondary_point": mode},
+                    "options": {"t_max": 300.0, "record_interval": 0.0}
+                }));
+                let case = format!("{mode}, {angle_deg}°, μ {friction}");
+                assert_eq!(r.status, Status::AtRest, "{case}");
+                let first = r.impacts.first().unwrap_or_else(|| panic!("{case}: no impact")).time;
+                let at_first = deepest_intrusion_beyond(&r, 1.5, 0.0..=first);
+                let later = deepest_intrusion_beyond(&r, 1.5, first + 0.051..=f64::INFINITY);
+                assert!(later <= at_first + 0.2, "{case}: intrusion {at_first:.3} m at the first impulse, {later:.3} m later");
+                assert!(r.impacts.iter().all(|i| i.energy_dissipated >= -1e-9), "{case}");
+            }
+        }
+    }
+}

@@ -61,7 +61,10 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
      "With automatic detection, outlines (convex polygons) are checked for overlap after "
      "every step; the impulse is exchanged at maximum engagement (penetration_time after "
      "first contact, or earlier when the overlap stops growing), at the overlap centroid "
-     "(plus point_offset) with the contact plane from the overlap geometry unless fixed."),
+     "(plus point_offset) with the contact plane from the overlap geometry unless fixed. While "
+     "the outlines still overlap after an impulse, a secondary impulse acts at the overlap "
+     "centroid while it approaches (secondary_point: centroid, the default) or at the point "
+     "of the overlap that approaches fastest (fastest_approach)."),
     ("Deformation energy and EES",
      "The dissipated kinetic energy is split between two vehicles as between two springs in "
      "series under equal force, E_1/E_2 = k_2/k_1, with crush stiffness k proportional to the "

@@ -591,23 +591,39 @@ def _runout_sentence(t: dict[str, Any]) -> str:
                  f"the measured yaw rate ({_f(r['separation_yaw_rate'], 2, True)} rad/s) with all its tire friction "
                  f"spent on the yaw; the Honda also travelled {_f(r.get('l_act_m'), 1)} m from impact to rest, so the tires "
                  "alone do not explain its rest. It needs "
-                 "another yaw moment (further contact with the Torino, for instance, which the engine's contact between "
-                 "the category-default rectangles does not give here), or a smaller yaw inertia than the App. D category default, or a smaller yaw rate than "
-                 "measured.")
+                 "another yaw moment (further contact with the Torino, which Table 3d leaves out, or a jammed wheel), or a "
+                 "smaller yaw inertia than the App. D category default, or a smaller yaw rate than measured.")
     return text
 
 
-def _locks_sentence(t: dict[str, Any]) -> str:
-    tab = t.get("trajectory_fitted_locks") or {}
-    rows = [r for r in tab.get("rows", []) if r["test"] == 10 and r["vehicle"] == "v1"]
-    plain = [r for r in (t.get("trajectory_fitted") or {}).get("rows", []) if r["test"] == 10 and r["vehicle"] == "v1"]
-    if not rows or not plain:
+def _ricsac10_sentence(t: dict[str, Any]) -> str:
+    """RICSAC 10 at the measured speeds (3a fitted, with and without the lock-ups) against the
+    blind fit (3b) and the speed profile (3c), from the tables."""
+    def row(key: str) -> dict[str, Any] | None:
+        rows = [r for r in (t.get(key) or {}).get("rows", []) if r["test"] == 10 and r["vehicle"] == "v1"]
+        return rows[0] if rows else None
+
+    def delta_t(key: str) -> float | None:
+        fit = ((t.get(key) or {}).get("fits") or {}).get(10) or ((t.get(key) or {}).get("fits") or {}).get("10")
+        return None if not fit else 100.0 * fit["delta_T"]
+
+    plain, locks, blind = row("trajectory_fitted"), row("trajectory_fitted_locks"), row("blind")
+    if not plain or not locks:
         return ""
-    r, p = rows[0], plain[0]
-    return (f" With the lock-up of the Honda's front wheels free as well (3a, Day's procedure) its rest heading error "
-            f"goes from {_f(p['heading_deg'], 1, True)}° to {_f(r['heading_deg'], 1, True)}° and its range error from "
-            f"{_f(p['range_pct'])} % to {_f(r['range_pct'])} %: with a fitted impulse, a jammed front wheel supplies the "
-            "missing yaw moment, but the rest position is still not reached with the measured speeds.")
+    text = (f" With the measured speeds and the lock-up of the Honda's front wheels free as well (3a, Day's procedure) "
+            f"the fit reaches test 10's rests (δ_T {_f(delta_t('trajectory_fitted_locks'))} %; Honda range "
+            f"{_f(locks['range_pct'])} %, heading {_f(locks['heading_deg'], 1, True)}°). Without the lock-ups the best "
+            f"fit at the measured "
+            f"speeds has δ_T {_f(delta_t('trajectory_fitted'))} % (Honda heading {_f(plain['heading_deg'], 1, True)}°).")
+    prof = [r for r in (t.get("speed_profile") or {}).get("tests", []) if r["test"] == 10]
+    if blind and blind.get("estimated") is not None:
+        text += (f" The blind fit, which does not free the lock-ups, ends with the Honda at {_f(blind['estimated'], 1)} m/s "
+                 f"({_f(blind['error_pct'], 1, True)} %) and δ_T {_f(100.0 * blind['delta_T'])} %")
+        if prof and prof[0].get("k_best") is not None:
+            text += f" (3c: the best rest-pose fit at k = {_f(prof[0]['k_best'], 1)})"
+        text += (": with the rest poses as the only evidence, a slow Honda swept along by the Torino fits them better "
+                 "than the measured speeds do without a jammed wheel.")
+    return text
 
 
 def _limits(rep: dict[str, Any]) -> str:
@@ -623,9 +639,8 @@ def _limits(rep: dict[str, Any]) -> str:
         "resistance of every wheel from the Summary Forms and matched the post-impact trajectories as well; here the "
         "drag is calibrated on the other tests (a weak prior), which does not remove the ambiguity." + _energy_sentence(t)
         + " One common rule (3a rule) cannot serve light and heavy damage alike.",
-        "- **RICSAC 10**: with the measured speeds the engine cannot reproduce the Honda's rest heading within the "
-        "bounds (3a fitted: the fit sits on several bounds and its δ_T is the largest); the blind fit then prefers "
-        "much lower speeds." + _runout_sentence(t) + _locks_sentence(t),
+        "- **RICSAC 10**: the Honda spins fast off the impact and stops turning within 90°." + _runout_sentence(t)
+        + _ricsac10_sentence(t),
         "- **Vehicle data**: outlines, CG-to-bumper distances and inertias are CRASH3 category defaults; wheelbase, CG "
         "position, track and CG height are estimates; the crush-profile conventions (side of C1, sign of D) are "
         "assumed. The impulse point follows from these.",

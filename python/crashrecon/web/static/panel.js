@@ -337,6 +337,8 @@ export class Panel {
     c.append(this.field("point offset x", "contact.point_offset[0]", "length", { editPath: "contact.point_offset", commit: offset(0) }));
     c.append(this.field("point offset y", "contact.point_offset[1]", "length", { editPath: "contact.point_offset", commit: offset(1) }));
     c.append(this.field("contact plane", "contact.plane_angle", "angle", { nullable: true, placeholder: "from overlap" }));
+    c.append(this.select("secondary impulses at", "contact.secondary_point",
+      [[null, "overlap centroid (default)"], ["centroid", "overlap centroid"], ["fastest_approach", "fastest-approaching point"]]));
     root.append(c);
   }
 
