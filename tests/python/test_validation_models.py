@@ -281,7 +281,8 @@ def _with_rests(t, rests):
 def test_speed_profile_of_engine_made_rests_is_smallest_at_the_true_speeds():
     # rest poses made by the engine at the measured speeds (RICSAC 6 layout, known ε, μ,
     # drag): the 3c profile must be smallest at k = 1 and fit k = 0.8 and 1.2 clearly worse
-    # (δ_T 2.0 % against 4.3 % and 8.3 %, engine of 2026-12-12). At this search effort
+    # (δ_T 1.9 % against 11.5 % and 8.3 % after the contact change of 2026-12-12; 0.0 %
+    # against 7.5 % and 8.4 % before it, same seed). At this search effort
     # (1500 simulations, 1 restart) the fit at k = 1 ends either at the truth (δ_T 0) or in
     # a neighbouring basin (ε 0, μ 1.06, δ_T 1.9–2.0 %) depending on the seed: 3 of seeds
     # 1–4 ended there with the engine before the contact change too, so the bound at k = 1
@@ -400,3 +401,21 @@ def test_tracking_flags_only_regressions_beyond_the_tolerance():
     committed = {"a": 5.0, "b": 5.0, "c": None}
     assert regressions({"a": 5.4, "b": 2.0, "c": 99.0}, committed, 0.5) == []
     assert len(regressions({"a": 5.6, "b": 5.0}, committed, 0.5)) == 1
+
+
+def test_blind_fit_keeps_the_start_with_the_lowest_objective():
+    # 3b / 3e: one search per seed (seed, seed + 1, ...), the fit kept is the lowest J; the
+    # fitted table (speeds as measured) runs one search
+    import dataclasses
+
+    from crashrecon.validation.settings import DEFAULT
+    from crashrecon.validation.trajectory import _reconstruct
+
+    t = _test(6)
+    small = dataclasses.replace(DEFAULT, blind=dataclasses.replace(DEFAULT.blind, budget=150, restarts=0, extend=1.0,
+                                                                   blind_starts=3))
+    out = _reconstruct(t, small, speeds=True, drag_prior=0.05)
+    js = out["start_objectives"]
+    assert len(js) == 3 and len(set(js)) > 1
+    assert out["start_kept"] == js.index(min(js)) and out["objective"] == min(js)
+    assert len(_reconstruct(t, small, speeds=False, drag_prior=None)["start_objectives"]) == 1

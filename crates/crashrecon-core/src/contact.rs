@@ -24,10 +24,16 @@ use crate::step::Workspace;
 
 /// Approach speed at the secondary-impulse point above which bodies that still overlap
 /// after an impulse exchange a secondary impulse, m/s. Slower approaches (bodies resting
-/// against each other) would only add impulses of negligible Δv to the record; a few mm/s
-/// is slow enough that a car rolling along a wall with its heading a fraction of a degree
-/// into it does not creep through it (at 5 cm/s one crept 0.9 m into the wall in 100 s).
-pub const SECONDARY_APPROACH_SPEED: f64 = 0.005;
+/// against each other) would only add impulses of negligible Δv to the record — unless the
+/// overlap has grown by [`CREEP_OVERLAP_GROWTH`] since the last impulse: then any approach
+/// gets an impulse, so that a body creeping into another (a car rolling along a wall with
+/// its heading a fraction of a degree into it) is stopped instead of sinking in.
+pub const SECONDARY_APPROACH_SPEED: f64 = 0.05;
+
+/// Relative growth of the overlap area since the last impulse above which any approach of
+/// bodies still overlapping gets a secondary impulse (see [`SECONDARY_APPROACH_SPEED`]).
+/// Without it a car rolling along a wall at 1 cm/s into it crept 0.9 m in over 100 s.
+pub const CREEP_OVERLAP_GROWTH: f64 = 0.1;
 
 /// Most impulses one pair may exchange before detection is switched off for it (the
 /// bodies may then pass through each other; a diagnostic says so). A guard against
@@ -57,6 +63,9 @@ pub enum PairPhase {
     Separating {
         /// Time of the last impulse, s.
         since: f64,
+        /// Overlap area at the last impulse (or at the first check after an explicit
+        /// impulse), m²; `None` until known.
+        area: Option<f64>,
     },
 }
 
@@ -333,7 +342,7 @@ pub fn detect(
                     last_tangent: ov.plane_tangent,
                 };
                 if c.penetration_time < 0.5 * dt {
-                    fire(model, state, pair, ov.centroid, ov.plane_tangent, impacts, events);
+                    fire(model, state, pair, ov.centroid, ov.plane_tangent, ov.area, impacts, events);
                 }
             }
             (PairPhase::Engaging { since, last_area, last_point, last_tangent }, ov) => {
@@ -345,7 +354,7 @@ pub fn detect(
                         } else {
                             (ov.centroid, ov.plane_tangent)
                         };
-                        fire(model, state, pair, pt, tg, impacts, events);
+                        fire(model, state, pair, pt, tg, ov.area.max(last_area), impacts, events);
                     }
                     Some(ov) => {
                         pair.phase = PairPhase::Engaging {
@@ -357,7 +366,7 @@ pub fn detect(
                     }
                     // contact lost before maximum engagement: exchange at the last overlap
                     None => {
-                        fire(model, state, pair, last_point, last_tangent, impacts, events);
+                        fire(model, state, pair, last_point, last_tangent, last_area, impacts, events);
                     }
                 }
             }
@@ -371,20 +380,28 @@ pub fn detect(
                 });
                 pair.phase = PairPhase::Apart;
             }
-            (PairPhase::Separating { since }, Some(ov)) => {
+            (PairPhase::Separating { since, area }, Some(ov)) => {
                 if !c.enabled || t - since + 0.5 * dt < c.penetration_time {
                     continue;
                 }
+                let baseline = area.unwrap_or(ov.area);
+                pair.phase = PairPhase::Separating { since, area: Some(baseline) };
+                // a faster approach, or any approach while the overlap deepens
+                let threshold = if ov.area > baseline * (1.0 + CREEP_OVERLAP_GROWTH) {
+                    0.0
+                } else {
+                    SECONDARY_APPROACH_SPEED
+                };
                 // secondary impact while still overlapping: only where the bodies approach
                 match c.secondary_point {
                     SecondaryPoint::Centroid => {
                         let point = ov.centroid + c.point_offset;
-                        if approach_speed(model, state, pair, point, ov.plane_tangent) < -SECONDARY_APPROACH_SPEED {
-                            fire(model, state, pair, ov.centroid, ov.plane_tangent, impacts, events);
+                        if approach_speed(model, state, pair, point, ov.plane_tangent) < -threshold {
+                            fire(model, state, pair, ov.centroid, ov.plane_tangent, ov.area, impacts, events);
                         }
                     }
                     SecondaryPoint::FastestApproach => {
-                        secondary_fastest_approach(model, state, pair, scratch, impacts, events);
+                        secondary_fastest_approach(model, state, pair, scratch, threshold, impacts, events);
                     }
                 }
             }
@@ -405,13 +422,14 @@ fn approach_speed(model: &Model, state: &State, pair: &Pair, point: Vec2, tangen
 pub const SECONDARY_PASSES: usize = 4;
 
 /// [`SecondaryPoint::FastestApproach`]: while some point of the overlap (a vertex or the
-/// centroid) approaches faster than [`SECONDARY_APPROACH_SPEED`], exchange an impulse at the
-/// fastest one, up to [`SECONDARY_PASSES`] times. The pair's outlines are in `scratch`.
+/// centroid) approaches faster than `threshold`, exchange an impulse at the fastest one, up
+/// to [`SECONDARY_PASSES`] times. The pair's outlines are in `scratch`.
 fn secondary_fastest_approach(
     model: &Model,
     state: &mut State,
     pair: &mut Pair,
     scratch: &ContactScratch,
+    threshold: f64,
     impacts: &mut Vec<ImpactRecord>,
     events: &mut Vec<Event>,
 ) {
@@ -428,26 +446,29 @@ fn secondary_fastest_approach(
             .map(|p| (p, approach_speed(model, state, pair, p + offset, ov.plane_tangent)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         match fastest {
-            Some((point, u_n)) if u_n < -SECONDARY_APPROACH_SPEED && pair.impulses < MAX_IMPULSES_PER_PAIR => {
-                fire(model, state, pair, point, ov.plane_tangent, impacts, events);
+            Some((point, u_n)) if u_n < -threshold && pair.impulses < MAX_IMPULSES_PER_PAIR => {
+                fire(model, state, pair, point, ov.plane_tangent, ov.area, impacts, events);
             }
             _ => return,
         }
     }
 }
 
-/// Exchange an automatic impulse for `pair` at the overlap `centroid` / `tangent`.
+/// Exchange an automatic impulse for `pair` at the overlap `centroid` / `tangent`; `area` is
+/// the overlap area there.
+#[allow(clippy::too_many_arguments)]
 fn fire(
     model: &Model,
     state: &mut State,
     pair: &mut Pair,
     centroid: Vec2,
     tangent: Vec2,
+    area: f64,
     impacts: &mut Vec<ImpactRecord>,
     events: &mut Vec<Event>,
 ) {
     let c = &model.contact;
-    pair.phase = PairPhase::Separating { since: state.time };
+    pair.phase = PairPhase::Separating { since: state.time, area: Some(area) };
     if pair.impulses >= MAX_IMPULSES_PER_PAIR {
         return;
     }

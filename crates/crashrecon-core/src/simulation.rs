@@ -201,7 +201,7 @@ impl<'m> Simulation<'m> {
                 if pair.vehicle == a && pair.partner == b
                     || matches!(b, Partner::Vehicle(j) if pair.vehicle == j && pair.partner == Partner::Vehicle(a))
                 {
-                    pair.phase = PairPhase::Separating { since: t };
+                    pair.phase = PairPhase::Separating { since: t, area: None };
                     pair.impulses += 1;
                 }
             }

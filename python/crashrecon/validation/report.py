@@ -175,7 +175,8 @@ def _settings_section(rep: dict[str, Any]) -> str:
         f"∈ [{_f(b['rolling_resistance_bounds'][0], 2)}, {_f(b['rolling_resistance_bounds'][1], 2)}] per vehicle; 3b adds the speeds of the moving "
         f"vehicles ∈ [{_f(b['speed_bounds'][0], 1)}, {_f(b['speed_bounds'][1], 1)}] m/s (start {_f(b['start_speed'], 1)} m/s and the COLM windows of the rest evidence) "
         f"and a truncated-normal prior on each rolling resistance (SD {_f(b['drag_prior_sd'], 2)}) centred on the median of the values fitted in 3a "
-        "for the *other* tests (leave one out). A car standing still at impact is known to stand (RICSAC 3's Pinto).",
+        "for the *other* tests (leave one out). A car standing still at impact is known to stand (RICSAC 3's Pinto). "
+        f"3b and 3e run the search from {b.get('blind_starts', 1)} seeds (seed, seed + 1, ...) and keep the fit with the lowest objective.",
         "- **3e**: as 3b, plus the CRASH3 crush energy of both vehicles as evidence on the first impulse's dissipated "
         "energy, its tolerance the leave-one-out RMS relative error of the crush energy on the other tests (Table 1); "
         "the fit is the better (lower objective) of its own search and the 3b fit.",
@@ -385,12 +386,20 @@ def _table3(t: dict[str, Any]) -> str:
             v = f["values"]
             rows.append([str(n), _f(f.get("drag_prior_mean"), 3), _f(v.get("impacts[0].restitution"), 3), _f(v.get("impacts[0].friction"), 2),
                          _drag_pair(v),
-                         ", ".join(_param_label(p) for p in f["at_bound"]) or "–", str(f["simulations"])])
-        out.append(_table(["test", "rolling-resistance prior", "ε", "μ", "rolling resistance v1 / v2", "at a bound", "simulations"], rows))
+                         _starts_cell(f), ", ".join(_param_label(p) for p in f["at_bound"]) or "–", str(f["simulations"])])
+        out.append(_table(["test", "rolling-resistance prior", "ε", "μ", "rolling resistance v1 / v2",
+                           "J ×10⁴ of each start (kept in bold)", "at a bound", "simulations"], rows))
     out.append(_table3c(t))
     out.append(_table3d(t))
     out.append(_table3e(t))
     return "\n".join(out)
+
+
+def _starts_cell(fit: dict[str, Any]) -> str:
+    """The objective of each start of a blind fit, the kept one in bold."""
+    js = fit.get("start_objectives") or []
+    return ", ".join(f"**{1e4 * j:.2f}**" if k == fit.get("start_kept") else f"{1e4 * j:.2f}"
+                     for k, j in enumerate(js)) or "–"
 
 
 def _table3c(t: dict[str, Any]) -> str:
@@ -610,11 +619,10 @@ def _ricsac10_sentence(t: dict[str, Any]) -> str:
     plain, locks, blind = row("trajectory_fitted"), row("trajectory_fitted_locks"), row("blind")
     if not plain or not locks:
         return ""
-    text = (f" With the measured speeds and the lock-up of the Honda's front wheels free as well (3a, Day's procedure) "
-            f"the fit reaches test 10's rests (δ_T {_f(delta_t('trajectory_fitted_locks'))} %; Honda range "
-            f"{_f(locks['range_pct'])} %, heading {_f(locks['heading_deg'], 1, True)}°). Without the lock-ups the best "
-            f"fit at the measured "
-            f"speeds has δ_T {_f(delta_t('trajectory_fitted'))} % (Honda heading {_f(plain['heading_deg'], 1, True)}°).")
+    text = (f" With the measured speeds, the best fit of test 10's rests has δ_T {_f(delta_t('trajectory_fitted'))} % "
+            f"(3a fitted; Honda range {_f(plain['range_pct'])} %, heading {_f(plain['heading_deg'], 1, True)}°), and "
+            f"{_f(delta_t('trajectory_fitted_locks'))} % with the lock-up of the Honda's front wheels free as well (3a, "
+            f"Day's procedure; Honda range {_f(locks['range_pct'])} %, heading {_f(locks['heading_deg'], 1, True)}°).")
     prof = [r for r in (t.get("speed_profile") or {}).get("tests", []) if r["test"] == 10]
     if blind and blind.get("estimated") is not None:
         text += (f" The blind fit, which does not free the lock-ups, ends with the Honda at {_f(blind['estimated'], 1)} m/s "
@@ -622,7 +630,7 @@ def _ricsac10_sentence(t: dict[str, Any]) -> str:
         if prof and prof[0].get("k_best") is not None:
             text += f" (3c: the best rest-pose fit at k = {_f(prof[0]['k_best'], 1)})"
         text += (": with the rest poses as the only evidence, a slow Honda swept along by the Torino fits them better "
-                 "than the measured speeds do without a jammed wheel.")
+                 "than the measured speeds do.")
     return text
 
 

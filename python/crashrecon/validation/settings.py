@@ -112,6 +112,11 @@ class BlindSettings:
     #: depend on the thread count).
     budget: int = 3000
     restarts: int = 2
+    #: 3b and 3e (speeds unknown too): the optimizer runs once from each of this many seeds
+    #: (``seed``, ``seed`` + 1, ...) and the fit with the lowest objective is kept — a
+    #: multi-start decided by the objective alone. With one seed the search ended far from
+    #: the best fit on some tests (RICSAC 6: J 4.4e-4 against 0.3–0.4e-4 from other seeds).
+    blind_starts: int = 3
     #: While a fit misses the rest poses, restarts continue up to this many times the budget
     #: (the library default is 12; 4 keeps the suite within minutes: on these tests the
     #: misses come from the model and the data, not from the search).

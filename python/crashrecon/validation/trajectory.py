@@ -285,19 +285,26 @@ def _first_impact_energy(result: Any) -> float | None:
 
 def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_prior: float | None,
                  wheel_locks: bool = False, crush_energy: tuple[float, float] | None = None) -> dict[str, Any]:
+    """One fit of Tables 3a fitted (``speeds=False``), 3b and 3e; a blind fit (``speeds``)
+    is the best of ``BlindSettings.blind_starts`` searches by objective."""
     from ..reconstruct import reconstruct
 
     b = settings.blind
     layout, spec, evidence, free = _problem(test, settings, speeds=speeds, drag_prior=drag_prior,
                                             wheel_locks=wheel_locks, crush_energy=crush_energy)
-    fit = reconstruct(spec, evidence=evidence, free=free,
-                      seed=b.seed, max_evals=b.budget, restarts=b.restarts, extend=b.extend, threads=b.threads)
+    seeds = [b.seed + k for k in range(b.blind_starts if speeds else 1)]
+    fits = [reconstruct(spec, evidence=evidence, free=free,
+                        seed=seed, max_evals=b.budget, restarts=b.restarts, extend=b.extend, threads=b.threads)
+            for seed in seeds]
+    best = min(range(len(fits)), key=lambda k: fits[k].objective)
+    fit = fits[best]
     values = fit.values
     result = fit.result
     errs = rest_errors(test, layout, result.rest_poses, result.history)
     return {"layout": layout, "values": values, "errors": errs, "delta_T": fit.delta_T, "objective": fit.objective,
             "impact_energy": _first_impact_energy(result),
-            "simulations": fit.simulations, "messages": fit.messages,
+            "simulations": sum(f.simulations for f in fits), "messages": fit.messages,
+            "start_objectives": [f.objective for f in fits], "start_kept": best,
             "at_bound": [p["path"] for p in fit.as_dict()["parameters"] if p["at_bound"]],
             "solution_ranges": fit.solution_ranges}
 
@@ -367,7 +374,8 @@ def blind_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, A
             progress(f"3b blind: {t.id}")
         prior = drag_prior(fitted, t.number)
         out = _reconstruct(t, settings, speeds=True, drag_prior=prior)
-        fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound", "messages")}
+        fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound", "messages",
+                                              "start_objectives", "start_kept")}
         fits[t.number]["drag_prior_mean"] = prior
         for row in _speed_rows(t, out):
             path = f"vehicles[{ROLES.index(row['vehicle'])}].initial.speed"
@@ -423,7 +431,8 @@ def blind_energy_table(tests: list[RicsacTest], settings: Settings, fitted: dict
             progress(f"3e blind with crush energy: {t.id}")
         prior = drag_prior(fitted, t.number)
         out = _reconstruct(t, settings, speeds=True, drag_prior=prior, crush_energy=(ev["energy"], ev["tolerance"]))
-        fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound", "impact_energy", "objective")}
+        fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound", "impact_energy", "objective",
+                                              "start_objectives", "start_kept")}
         fits[t.number].update(crush_energy=ev, drag_prior_mean=prior)
         fits[t.number].update(chosen="3e search", search_objective=out["objective"])
         b_fit = ((blind or {}).get("fits") or {}).get(t.number)
