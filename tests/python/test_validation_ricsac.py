@@ -3,7 +3,7 @@
 Runs ``crashrecon validate ricsac --quick --check docs/validation/ricsac.json`` (Tables 1,
 2, 3a rule, 4, 5; a few seconds) and fails if a tracked blind speed error is more than
 ``TOLERANCE_PP`` worse than in the committed report (issue 7). The optimizer tables (3a
-fitted, 3b blind, 3c speed profile, 3e blind with crush energy; about 5 minutes) run with ``CRASHRECON_VALIDATION_FULL=1``, which
+fitted, 3b blind, 3c speed profile, 3e blind with crush energy; about 10 minutes) run with ``CRASHRECON_VALIDATION_FULL=1``, which
 ``scripts/test.sh`` (CI) sets.
 
 Tolerance: the run is deterministic (same inputs and seeds → the same numbers on one

@@ -689,7 +689,7 @@ def render_markdown(rep: dict[str, Any]) -> str:
         _table5(t),
         _limits(rep),
         f"## CI tracking\n\n`tests/python/test_validation_ricsac.py` reruns every table on every CI run (Tables 3a fitted, "
-        f"3b, 3c and 3e with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 5 minutes) and "
+        f"3b, 3c and 3e with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 10 minutes) and "
         f"fails if a tracked blind speed error (mean or max |error| of Tables 3b and 4) is more than "
         f"{_f(rep['tracking_tolerance_pp'], 1)} percentage points worse than in `ricsac.json`. Tracked figures: "
         + ", ".join(f"{k} = {_f(v, 2)}" for k, v in rep["tracked"].items()) + ".\n",
