@@ -20,7 +20,7 @@ step "Rust core tests"
 cargo test -p crashrecon-core --release || exit 1
 
 step "Python tests (unit, API, browser end-to-end, full RICSAC validation tracking)"
-# the optimizer tables of the RICSAC report (3a fitted, 3b blind, 3c, 3e; about 10 minutes on 2 cores) are
+# the optimizer tables of the RICSAC report (3a fitted, 3b blind, 3c, 3e, 3f; about 12 minutes on 2 cores) are
 # tracked too: CI fails if a blind speed error regresses (issue 7)
 CRASHRECON_VALIDATION_FULL=1 python3 -m pytest -q -rs tests/python tests/e2e
 rc=$?

@@ -3,7 +3,7 @@
 Runs ``crashrecon validate ricsac --quick --check docs/validation/ricsac.json`` (Tables 1,
 2, 3a rule, 4, 5; a few seconds) and fails if a tracked blind speed error is more than
 ``TOLERANCE_PP`` worse than in the committed report (issue 7). The optimizer tables (3a
-fitted, 3b blind, 3c speed profile, 3e blind with crush energy; about 10 minutes) run with ``CRASHRECON_VALIDATION_FULL=1``, which
+fitted, 3b blind, 3c speed profile, 3e blind with crush energy, 3f twin profile; about 12 minutes) run with ``CRASHRECON_VALIDATION_FULL=1``, which
 ``scripts/test.sh`` (CI) sets.
 
 Tolerance: the run is deterministic (same inputs and seeds → the same numbers on one
@@ -71,3 +71,50 @@ def test_full_validation_does_not_regress():
     energy = rep["tables"]["blind_energy"]
     assert {(r["test"], r["vehicle"]) for r in energy["rows"]} == {(r["test"], r["vehicle"]) for r in rep["tables"]["blind"]["rows"]}
     assert all(r["crush_energy_tolerance"] > 0 and r["impact_energy"] > 0 for r in energy["rows"])
+    # Table 3f: the twin profile of every trajectory test; where the objective is smooth (RICSAC 3
+    # and 6: one or two impulses) the search recovers the twin's exact fit at the measured speeds
+    twins = {r["test"]: r for r in rep["tables"]["twin_profile"]["tests"]}
+    assert sorted(twins) == [2, 3, 6, 10]
+    for n in (3, 6):
+        assert twins[n]["delta_T_at_one"] < 0.005, (n, twins[n]["delta_T_at_one"])
+        assert not twins[n]["search_missed"]
+
+
+def test_twin_evidence_is_reproduced_by_the_parameters_it_was_made_from():
+    """Table 3f's twin: the simulation at the 3a (fitted) parameters meets its own evidence
+    exactly (δ_T = 0), and a changed parameter does not (the twin carries information)."""
+    import copy
+    import math
+
+    from crashrecon import engine
+    from crashrecon.reconstruct.objective import set_spec_path
+    from crashrecon.validation.data import load_tests
+    from crashrecon.validation.limits import twin_evidence
+    from crashrecon.validation.scenario import trajectory_layout
+    from crashrecon.validation.settings import DEFAULT
+    from crashrecon.validation.trajectory import _base_spec
+
+    committed = _committed()
+    tests = {t.number: t for t in load_tests()}
+    for n in (3, 10):  # a free rest only; a free rest and a position passed (RICSAC 10's Torino)
+        t = tests[n]
+        values = committed["tables"]["trajectory_fitted"]["fits"][str(n)]["values"]
+        twin = twin_evidence(t, DEFAULT, values)
+        assert twin["impacts"]["count"] >= 1
+        f = DEFAULT.forward
+        spec = _base_spec(t, trajectory_layout(t), DEFAULT, restitution=f.restitution, friction=f.friction,
+                          drag=(0.05, 0.05), record=True)
+        for path, v in values.items():
+            set_spec_path(spec, path, v)
+        misfits = []
+        for change in (0.0, 0.02):
+            s = copy.deepcopy(spec)
+            s["vehicles"][0]["rolling_resistance"] += change
+            result = engine.simulate(s)
+            rests = [(i["vehicle"], i["position"], i["heading"]) for i in twin["rest"]]
+            misfit = max(max(math.dist(result.rest_poses[k][:2], p), abs(result.rest_poses[k][2] - h)) for k, p, h in rests)
+            misfits.append(misfit)
+        assert misfits[0] < 1e-9, (n, misfits)
+        assert misfits[1] > 0.05, (n, misfits)
+        if n == 10:
+            assert len(twin["positions"]) == 1 and twin["positions"][0]["vehicle"] == 1

@@ -25,6 +25,16 @@
   the axle loads), but a measured turn near or below θ_min means the tires would have had
   to spend nearly all their friction on stopping the yaw and almost none on the
   translation: a run-out model that spends it on both turns the car farther.
+* **3f — the same profile on a synthetic twin.** The 3a (fitted) parameters of each test,
+  at the measured speeds, are simulated, and the simulated rest poses (for RICSAC 10's
+  Torino: the pose where its path passes closest to the box) replace the measured ones as
+  evidence. The twin is what the test would look like if the model were exact, so its
+  profile δ_T(k) separates the two limits of 3c: (a) *identifiability* — every k whose twin
+  δ_T is no larger than the misfit the model leaves on the real test at the measured speeds
+  (3c, k = 1) fits the twin as well as the model fits reality, so no evidence of that
+  quality could tell those speeds apart, even with an exact model; (b) *search* — the twin
+  has an exact fit at k = 1 (δ_T = 0), so a twin δ_T at k = 1 well above zero, or a twin
+  k_best ≠ 1, is the search failing, not the evidence.
 """
 
 from __future__ import annotations
@@ -43,7 +53,7 @@ from .scenario import trajectory_layout
 from .settings import Settings
 from .trajectory import _base_spec, _evidence, _free, rest_errors, trajectory_tests
 
-__all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table"]
+__all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table", "twin_evidence", "twin_profile_table"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -52,30 +62,39 @@ __all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table"]
 
 
 def _fit_rests(test: RicsacTest, spec: dict[str, Any], free: list[dict[str, Any]], settings: Settings,
-               budget: int, restarts: int) -> Any:
+               budget: int, restarts: int, evidence: dict[str, Any] | None = None) -> Any:
     from ..reconstruct import reconstruct
 
-    return reconstruct(spec, evidence=_evidence(test), free=free, seed=settings.blind.seed, max_evals=budget,
+    return reconstruct(spec, evidence=_evidence(test) if evidence is None else evidence, free=free, seed=settings.blind.seed, max_evals=budget,
                        restarts=restarts, extend=1.0, threads=settings.blind.threads)
+
+
+def _profile_points(test: RicsacTest, settings: Settings, evidence: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """δ_T of the best rest-pose fit at each speed factor of ``LimitSettings.profile_factors``
+    (``evidence``: the measured rest poses when None)."""
+    lim, f = settings.limits, settings.forward
+    measured = trajectory_layout(test).speeds
+    points = []
+    for k in lim.profile_factors:
+        layout = trajectory_layout(test, tuple(k * s for s in measured))
+        spec = _base_spec(test, layout, settings, restitution=f.restitution, friction=f.friction, drag=(0.05, 0.05))
+        fit = _fit_rests(test, spec, _free(layout, settings, speeds=False, drag_prior=None), settings,
+                         lim.profile_budget, lim.profile_restarts, evidence=evidence)
+        points.append({"k": float(k), "delta_T": float(fit.delta_T), "simulations": int(fit.simulations),
+                       "values": fit.values})
+    return points
 
 
 def speed_profile_table(tests: list[RicsacTest], settings: Settings,
                         progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Table 3c (module doc): best rest-pose fit δ_T at k × the measured impact speeds."""
-    lim, f = settings.limits, settings.forward
+    lim = settings.limits
     out_tests = []
     for t in trajectory_tests(tests):
         if progress:
             progress(f"3c speed profile: {t.id}")
         measured = trajectory_layout(t).speeds
-        points = []
-        for k in lim.profile_factors:
-            layout = trajectory_layout(t, tuple(k * s for s in measured))
-            spec = _base_spec(t, layout, settings, restitution=f.restitution, friction=f.friction, drag=(0.05, 0.05))
-            fit = _fit_rests(t, spec, _free(layout, settings, speeds=False, drag_prior=None), settings,
-                             lim.profile_budget, lim.profile_restarts)
-            points.append({"k": float(k), "delta_T": float(fit.delta_T), "simulations": int(fit.simulations),
-                           "values": fit.values})
+        points = _profile_points(t, settings)
         best = min(points, key=lambda p: p["delta_T"])
         at_one = min(points, key=lambda p: abs(p["k"] - 1.0))
         # the speed factors whose fit is at least as good as the fit at the measured speeds
@@ -90,6 +109,84 @@ def speed_profile_table(tests: list[RicsacTest], settings: Settings,
     return {"tests": out_tests, "factors": list(lim.profile_factors),
             "implied_mean_abs_pct": float(np.mean([abs(r["implied_error_pct"]) for r in stat])) if stat else None,
             "implied_max_abs_pct": float(np.max([abs(r["implied_error_pct"]) for r in stat])) if stat else None}
+
+
+# --------------------------------------------------------------------------------------------
+# 3f: the speed profile on a synthetic twin
+# --------------------------------------------------------------------------------------------
+
+
+def twin_evidence(test: RicsacTest, settings: Settings, values: dict[str, float]) -> dict[str, Any]:
+    """The evidence of ``test``'s synthetic twin (module doc, 3f): the rest poses (ISO, rad)
+    of the simulation at the measured speeds with the free parameters at ``values`` (spec
+    paths of Table 3a fitted); a measured position that is not a free rest becomes the pose
+    where the simulated path passes closest to it. With the key ``impacts``: what the
+    impulses of that simulation did (count; the secondary impulse that dissipated the most)."""
+    from ..reconstruct.objective import set_spec_path
+
+    f = settings.forward
+    layout = trajectory_layout(test)
+    spec = _base_spec(test, layout, settings, restitution=f.restitution, friction=f.friction, drag=(0.05, 0.05),
+                      record=True)
+    for path, v in values.items():
+        set_spec_path(spec, path, v)
+    result = engine.simulate(spec)
+    pose = np.asarray(result.history["pose"])
+    measured = _evidence(test)
+    twin: dict[str, Any] = {}
+    for key in ("rest", "positions"):
+        for item in measured.get(key, []):
+            i = item["vehicle"]
+            if key == "rest":
+                x, y, h = (float(q) for q in result.rest_poses[i])
+            else:
+                j = int(np.argmin(np.hypot(pose[i, :, 0] - item["position"][0], pose[i, :, 1] - item["position"][1])))
+                x, y, h = (float(q) for q in pose[i, j])
+            twin.setdefault(key, []).append({"vehicle": i, "position": [x, y], "heading": h})
+    impacts = list(result.impacts or [])
+    largest = max(impacts[1:], key=lambda im: im["energy_dissipated"], default=None)
+    twin["impacts"] = {"count": len(impacts), "first_energy": impacts[0]["energy_dissipated"] if impacts else None,
+                       "largest_secondary": None if largest is None else {
+                           "time": float(largest["time"]), "energy": float(largest["energy_dissipated"]),
+                           "yaw_rate_before": [float(b["velocity_before"][2]) for b in largest["bodies"]],
+                           "yaw_rate_after": [float(b["velocity_after"][2]) for b in largest["bodies"]],
+                           "vehicles": [int(b["vehicle"]) for b in largest["bodies"]]}}
+    return twin
+
+
+def twin_profile_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, Any], profile: dict[str, Any],
+                       progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Table 3f (module doc): the speed profile of 3c on each test's synthetic twin, built from
+    the 3a (fitted) parameters ``fitted``; ``profile``: Table 3c (its δ_T at k = 1 is the
+    misfit on the real test)."""
+    fits = fitted["fits"]
+    real = {r["test"]: r for r in profile["tests"]}
+    out_tests = []
+    for t in trajectory_tests(tests):
+        fit = fits.get(t.number) or fits.get(str(t.number))
+        if fit is None or t.number not in real:
+            continue
+        if progress:
+            progress(f"3f twin profile: {t.id}")
+        twin = twin_evidence(t, settings, fit["values"])
+        impacts = twin.pop("impacts")
+        points = _profile_points(t, settings, evidence=twin)
+        best = min(points, key=lambda p: p["delta_T"])
+        at_one = min(points, key=lambda p: abs(p["k"] - 1.0))
+        floor = real[t.number]["delta_T_measured"]
+        alike = [p["k"] for p in points if p["delta_T"] <= floor]
+        out_tests.append({
+            "test": t.number, "in_statistics": t.in_statistics, "points": points, "fitted_impacts": impacts,
+            "k_best": best["k"], "delta_T_at_one": at_one["delta_T"], "real_delta_T_at_one": floor,
+            "k_alike": [min(alike), max(alike)] if alike else None,
+            "undetermined_pct": 100.0 * max(abs(k - 1.0) for k in alike) if alike else 0.0,
+            "search_missed": any(p["delta_T"] < at_one["delta_T"] - settings.limits.twin_search_margin
+                                 for p in points if p is not at_one),
+        })
+    stat = [r for r in out_tests if r["in_statistics"]]
+    return {"tests": out_tests, "factors": list(settings.limits.profile_factors),
+            "undetermined_mean_pct": float(np.mean([r["undetermined_pct"] for r in stat])) if stat else None,
+            "undetermined_max_pct": float(np.max([r["undetermined_pct"] for r in stat])) if stat else None}
 
 
 # --------------------------------------------------------------------------------------------

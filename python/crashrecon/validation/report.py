@@ -86,6 +86,14 @@ def _headline(rep: dict[str, Any]) -> str:
                    + ", ".join(f"k = {_f(r['k_best'], 1)} (RICSAC {r['test']})" for r in prof["tests"])
                    + f": a search that always found the best fit would still be off by mean {_f(prof['implied_mean_abs_pct'])} %, "
                    f"max {_f(prof['implied_max_abs_pct'])} %.")
+    tw = t.get("twin_profile") or {}
+    if tw and not tw.get("pending"):
+        missed = [f"RICSAC {r['test']}" for r in tw["tests"] if r["search_missed"]]
+        out.append("- **Table 3f (evidence or search)**: on a synthetic twin of each test (the model exact), rest poses "
+                   "fitted as well as the model fits the real tests leave the speeds undetermined by mean "
+                   f"{_f(tw['undetermined_mean_pct'])} %, max {_f(tw['undetermined_max_pct'])} % (grid end: a lower bound); "
+                   + (f"the search misses the twin's exact fit on {', '.join(missed)}." if missed else
+                      "the search finds the twin's exact fit on every test."))
     be = t.get("blind_energy") or {}
     if be and not be.get("pending"):
         s = be["summary"]["error_pct"]
@@ -392,6 +400,7 @@ def _table3(t: dict[str, Any]) -> str:
     out.append(_table3c(t))
     out.append(_table3d(t))
     out.append(_table3e(t))
+    out.append(_table3f(t))
     return "\n".join(out)
 
 
@@ -427,6 +436,72 @@ def _table3c(t: dict[str, Any]) -> str:
     out.append(f"Implied speed error over the tests in the statistics: mean |error| {_f(prof['implied_mean_abs_pct'])} %, "
                f"max {_f(prof['implied_max_abs_pct'])} % (grid step {_f(prof['factors'][1] - prof['factors'][0], 1)}).\n")
     return "\n".join(out)
+
+
+def _alike_cell(r: dict[str, Any], factors: list[float]) -> tuple[str, str]:
+    """(k range, undetermined %) of a 3f row; '≥' where the range reaches an end of the grid."""
+    if not r["k_alike"]:
+        return "–", "0"
+    lo, hi = r["k_alike"]
+    edge = lo <= min(factors) + 1e-9 or hi >= max(factors) - 1e-9
+    return f"{_f(lo, 1)}–{_f(hi, 1)}", ("≥ " if edge else "") + _f(r["undetermined_pct"], 0)
+
+
+def _table3f(t: dict[str, Any]) -> str:
+    tw = t.get("twin_profile") or {"pending": "not in this report"}
+    out = ["### 3f — the speed profile on a synthetic twin: evidence or search?\n"]
+    if tw.get("pending"):
+        out.append(f"Pending: {tw['pending']}.\n")
+        return "\n".join(out)
+    out.append("Each test's 3a (fitted) parameters, at the measured speeds, are simulated, and the simulated rest poses "
+               "(RICSAC 10's Torino: the pose where its path passes closest to the box) replace the measured ones: the "
+               "test as it would be if the model were exact. Then the profile of 3c, same search, on this twin. The twin "
+               "has an exact fit at k = 1 (δ_T = 0), so a twin δ_T at k = 1 well above zero is the *search* failing. "
+               "*Alike*: the k whose twin fit is no worse than the model's misfit on the real test at the measured speeds "
+               "(3c, k = 1): evidence of that quality cannot tell those speeds apart even with an exact model "
+               "(*identifiability*); *undetermined*: the largest |k − 1| among them, ≥ where the range reaches the end "
+               "of the grid.\n")
+    head = (["test"] + [f"k = {_f(k, 1)}" for k in tw["factors"]]
+            + ["twin k_best", "real δ_T at k = 1", "alike", "undetermined %"])
+    rows = []
+    for r in tw["tests"]:
+        cells = []
+        for p in r["points"]:
+            c = _f(100 * p["delta_T"], 1)
+            cells.append(f"**{c}**" if p["k"] == r["k_best"] else c)
+        alike, und = _alike_cell(r, tw["factors"])
+        rows.append([str(r["test"]) + ("" if r["in_statistics"] else " †")] + cells +
+                    [_f(r["k_best"], 1), _f(100 * r["real_delta_T_at_one"], 1), alike, und])
+    out.append(_table(head, rows))
+    out.append(_twin_sentence(t) + "\n")
+    return "\n".join(out)
+
+
+def _twin_sentence(t: dict[str, Any]) -> str:
+    """What Table 3f says, from its numbers: identifiability per test, and where the search
+    misses the twin's exact fit."""
+    tw = t.get("twin_profile") or {}
+    if not tw or tw.get("pending"):
+        return "Table 3f (pending in this report) separates the evidence from the search."
+    parts = []
+    for r in tw["tests"]:
+        alike, und = _alike_cell(r, tw["factors"])
+        parts.append(f"RICSAC {r['test']} {alike} ({und} %)")
+    text = ("At the model's misfit on the real tests, the rest poses cannot tell apart the speed factors "
+            + ", ".join(parts) + f" even for an exact model (undetermined: mean {_f(tw['undetermined_mean_pct'])} %, max {_f(tw['undetermined_max_pct'])} % "
+            "over the tests in the statistics, a lower bound where the range reaches the end of the grid).")
+    missed = [r for r in tw["tests"] if r["search_missed"]]
+    if missed:
+        text += (" The search misses the twin's exact fit at k = 1 on " + ", ".join(
+            f"RICSAC {r['test']} (δ_T {_f(100 * r['delta_T_at_one'], 1)} % at k = 1 against {_f(100 * min(p['delta_T'] for p in r['points']), 1)} % "
+            f"at k = {_f(r['k_best'], 1)})" for r in missed)
+            + ": it reports a better fit at a wrong speed than at the true one, so there the objective is too rough for "
+            "the search, and the real test's profile (3c) and blind fit (3b) are limited by the search as well as by the "
+            "evidence.")
+    else:
+        text += (" On every test the search's fit at k = 1 is within the margin of the best (settings, "
+                 "`twin_search_margin`): the search is not what limits the profile.")
+    return text
 
 
 def _table3d(t: dict[str, Any]) -> str:
@@ -524,6 +599,22 @@ def _energy_sentence(t: dict[str, Any]) -> str:
     return text + "."
 
 
+#: The RICSAC series: staged tests 1 to 12 (Calspan for NHTSA, 1978).
+RICSAC_TESTS = tuple(range(1, 13))
+
+
+def _absent_sentence(c: dict[str, Any]) -> str:
+    """Which RICSAC tests Table 4 cannot show: those without a data file (no available
+    source gives their data)."""
+    present = {r["test"] for r in c["rows"]}
+    absent = [n for n in RICSAC_TESTS if n not in present]
+    if not absent:
+        return ""
+    return (f" RICSAC {', '.join(str(n) for n in absent)} have no row: no available source gives their velocities "
+            "(the transcribed copy leaves out tests 4, 9 and 11, and test 2's accelerometers failed), so of the two nearly "
+            "collinear tests only RICSAC 12 is here, with its intervals.")
+
+
 def _table4(t: dict[str, Any]) -> str:
     c = t["speeds"]
     out = ["## Table 4 — impact speeds from the separation velocities, blind\n",
@@ -532,7 +623,7 @@ def _table4(t: dict[str, Any]) -> str:
            "point near Table 2's rule point, bounds in the rules above, so that the yaw rates place the impulse line); "
            "plain COLM (linear momentum) on the same separation velocities beside. A car standing still at impact is "
            "known to stand. Intervals: 95 %, first order (settings). Approach = angle between the two headings; near 0° "
-           "or 180° the momentum balance is ill-conditioned.\n"]
+           "or 180° the momentum balance is ill-conditioned." + _absent_sentence(c) + "\n"]
     rows = []
     for r in c["rows"]:
         rows.append([_vehicle_label(r), _f(r["approach_angle_deg"], 0), _f(r["measured"], 2), _f(r["engine"], 2),
@@ -581,8 +672,8 @@ def _profile_sentence(t: dict[str, Any]) -> str:
     parts = [f"RICSAC {r['test']} k_best {_f(r['k_best'], 1)}" for r in prof["tests"]]
     return (f"Table 3c measures it: with the rest poses as the only evidence the best fits lie at {', '.join(parts)} "
             f"(× the measured speeds), an implied speed error of mean {_f(prof['implied_mean_abs_pct'])} % / max "
-            f"{_f(prof['implied_max_abs_pct'])} % for a search that always finds the best fit. 3b's errors are of that "
-            "size, so they come from the model and the evidence, not from the search.")
+            f"{_f(prof['implied_max_abs_pct'])} % for a search that always finds the best fit; 3b's errors are of that "
+            "size. " + _twin_sentence(t))
 
 
 def _runout_sentence(t: dict[str, Any]) -> str:
@@ -630,8 +721,22 @@ def _ricsac10_sentence(t: dict[str, Any]) -> str:
         if prof and prof[0].get("k_best") is not None:
             text += f" (3c: the best rest-pose fit at k = {_f(prof[0]['k_best'], 1)})"
         text += (": with the rest poses as the only evidence, a slow Honda swept along by the Torino fits them better "
-                 "than the measured speeds do.")
+                 "than any fit the search found at the measured speeds (3f: on this test the search can miss better fits).")
     return text
+
+
+def _secondary_sentence(t: dict[str, Any]) -> str:
+    """The largest secondary impulse of RICSAC 10's 3a (fitted) simulation (from Table 3f's
+    twin run), where it changes the Honda's yaw rate."""
+    rows = [r for r in (t.get("twin_profile") or {}).get("tests", []) if r["test"] == 10]
+    sec = rows[0]["fitted_impacts"].get("largest_secondary") if rows and rows[0].get("fitted_impacts") else None
+    if not sec or 0 not in sec["vehicles"]:
+        return ""
+    j = sec["vehicles"].index(0)
+    return (f" The 3a (fitted) simulation at the measured speeds supplies that moment: {rows[0]['fitted_impacts']['count'] - 1} "
+            f"secondary impulses between the outlines; the largest, at t = {_f(sec['time'], 3)} s ({_f(sec['energy'] / 1000.0, 1)} kJ) "
+            f"as the spinning Honda strikes the Torino again, takes the Honda's yaw rate from "
+            f"{_f(sec['yaw_rate_before'][j], 2, True)} to {_f(sec['yaw_rate_after'][j], 2, True)} rad/s.")
 
 
 def _limits(rep: dict[str, Any]) -> str:
@@ -648,7 +753,7 @@ def _limits(rep: dict[str, Any]) -> str:
         "drag is calibrated on the other tests (a weak prior), which does not remove the ambiguity." + _energy_sentence(t)
         + " One common rule (3a rule) cannot serve light and heavy damage alike.",
         "- **RICSAC 10**: the Honda spins fast off the impact and stops turning within 90°." + _runout_sentence(t)
-        + _ricsac10_sentence(t),
+        + _secondary_sentence(t) + _ricsac10_sentence(t),
         "- **Vehicle data**: outlines, CG-to-bumper distances and inertias are CRASH3 category defaults; wheelbase, CG "
         "position, track and CG height are estimates; the crush-profile conventions (side of C1, sign of D) are "
         "assumed. The impulse point follows from these.",
@@ -689,7 +794,7 @@ def render_markdown(rep: dict[str, Any]) -> str:
         _table5(t),
         _limits(rep),
         f"## CI tracking\n\n`tests/python/test_validation_ricsac.py` reruns every table on every CI run (Tables 3a fitted, "
-        f"3b, 3c and 3e with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 10 minutes) and "
+        f"3b, 3c, 3e and 3f with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 12 minutes) and "
         f"fails if a tracked blind speed error (mean or max |error| of Tables 3b and 4) is more than "
         f"{_f(rep['tracking_tolerance_pp'], 1)} percentage points worse than in `ricsac.json`. Tracked figures: "
         + ", ".join(f"{k} = {_f(v, 2)}" for k, v in rep["tracked"].items()) + ".\n",

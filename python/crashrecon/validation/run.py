@@ -9,7 +9,7 @@ from typing import Any
 
 from .data import RicsacTest, default_directory, load_tests
 from .impulse_tables import consistency_table, impulse_table, speed_table, study_b_table
-from .limits import runout_table, speed_profile_table
+from .limits import runout_table, speed_profile_table, twin_profile_table
 from .settings import DEFAULT, Settings
 from .trajectory import blind_energy_table, blind_table, fitted_table, forward_rule_table
 
@@ -75,7 +75,7 @@ def tracked_figures(report: dict[str, Any]) -> dict[str, float | None]:
 
 def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None = None, full: bool = True,
                blind_only: set[int] | None = None, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """All tables. ``full=False`` skips the long optimizer tables (3a fitted, 3b, 3c, 3e), which
+    """All tables. ``full=False`` skips the long optimizer tables (3a fitted, 3b, 3c, 3e, 3f), which
     then read as pending; ``blind_only`` limits 3b to some tests."""
     from .. import engine
 
@@ -95,6 +95,7 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
         tables["trajectory_fitted_locks"] = fitted_table(tests, settings, progress=say, wheel_locks=True)
         tables["blind"] = blind_table(tests, settings, fitted=fitted, only=blind_only, progress=say)
         tables["speed_profile"] = speed_profile_table(tests, settings, progress=say)
+        tables["twin_profile"] = twin_profile_table(tests, settings, fitted, tables["speed_profile"], progress=say)
         tables["blind_energy"] = blind_energy_table(tests, settings, fitted, tables["consistency"], blind=tables["blind"],
                                                     progress=say)
     else:
@@ -102,6 +103,7 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
         tables["trajectory_fitted"] = {"pending": why}
         tables["blind"] = {"pending": why}
         tables["speed_profile"] = {"pending": why}
+        tables["twin_profile"] = {"pending": why}
         tables["trajectory_fitted_locks"] = {"pending": why}
         tables["blind_energy"] = {"pending": why}
     say("table 3d: run-out from the measured separation states")

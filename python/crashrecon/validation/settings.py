@@ -127,7 +127,7 @@ class BlindSettings:
 
 @dataclass(frozen=True)
 class LimitSettings:
-    """Tables 3c and 3d (``limits.py``): what limits Table 3b. The free parameters and
+    """Tables 3c, 3d and 3f (``limits.py``): what limits Table 3b. The free parameters and
     bounds are those of :class:`BlindSettings`; only the search effort differs."""
 
     #: 3c: impact speeds held at these multiples of the measured speeds (measured ratio kept).
@@ -138,6 +138,10 @@ class LimitSettings:
     profile_budget: int = 1500
     profile_restarts: int = 1
     runout_budget: int = 1500
+    #: 3f: the search "misses" a twin's exact fit (δ_T = 0 at k = 1) when it reports a fit at
+    #: another speed factor better than its fit at k = 1 by more than this δ_T (0.5
+    #: percentage point; exact ties, as on a flat profile, do not count).
+    twin_search_margin: float = 0.005
 
 
 @dataclass(frozen=True)
