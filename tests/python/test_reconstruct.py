@@ -53,6 +53,36 @@ def test_minimize_finds_a_bounded_quadratic_minimum_and_is_deterministic():
     assert a.trace[-1].best == pytest.approx(a.f)
 
 
+def test_searches_on_threads_give_the_same_results_as_alone():
+    """Searches running at once in one process (Dask's threaded workers, the web server, a
+    pool over tests) must not change each other's results. cma's own seeding draws from
+    numpy's global generator, which two such searches would share; each CMA-ES run has a
+    private generator instead (``optimizer._cma_run``)."""
+    import time
+    from concurrent.futures import ThreadPoolExecutor
+
+    def f(X):
+        time.sleep(0.002)  # lets the other search run between this one's draws
+        return np.sum((X - np.array([0.3, 2.0, -1.0])) ** 2, axis=1) + np.sin(5 * X[:, 0]) ** 2
+
+    def search(seed):
+        return minimize(f, np.full(3, -5.0), np.full(3, 5.0), np.zeros(3), seed=seed, max_evals=400,
+                        restarts=1, polish_evals=0)
+
+    def racing(seed):
+        starts = [np.array([3.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), np.array([-2.0, 0.0, 0.0])]
+        return race(f, np.full(3, -5.0), np.full(3, 5.0), starts, [1, 2], seed=seed, budget=240)
+
+    with ThreadPoolExecutor(2) as pool:
+        together = list(pool.map(search, (4, 7)))
+        raced = list(pool.map(racing, (4, 7)))
+    alone = [search(4), search(7)]
+    for a, b in zip(together, alone):
+        assert np.array_equal(a.x, b.x) and a.f == b.f and a.evaluations == b.evaluations
+    for a, b in zip(raced, [racing(4), racing(7)]):
+        assert a.winner == b.winner and all(np.array_equal(x, y) for x, y in zip(a.x, b.x))
+
+
 def test_minimize_restarts_escape_a_local_minimum():
     # two basins: a shallow one at x = −2 (the start) and the global one at x = +3
     def f(X):

@@ -12,7 +12,9 @@ deterministic.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import threading
 import warnings
 from dataclasses import dataclass, field
 from typing import Callable
@@ -58,15 +60,16 @@ class _Budget(Exception):
 
 class _Strategy:
     """``cma.CMAEvolutionStrategy`` in the unit box; a one-dimensional problem (which CMA-ES
-    does not support) runs in two dimensions with the second coordinate ignored."""
+    does not support) runs in two dimensions with the second coordinate ignored. cma's
+    warnings are silenced around its calls; ``warnings.catch_warnings`` swaps process-wide
+    state, so those calls hold :data:`_CMA_LOCK` (they are cheap next to the simulations)."""
 
     def __init__(self, cma, start_u, sigma0: float, opts: dict) -> None:
         self.pad = len(start_u) == 1
         start = list(start_u) + [0.5] if self.pad else list(start_u)
         if self.pad and "CMA_stds" in opts:
             opts = {**opts, "CMA_stds": list(opts["CMA_stds"]) + [0.25]}
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
+        with _quiet_cma():
             self.es = cma.CMAEvolutionStrategy(start, sigma0, opts)
         self._asked: np.ndarray | None = None
 
@@ -74,15 +77,24 @@ class _Strategy:
         return self.es.stop()
 
     def ask(self) -> np.ndarray:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
+        with _quiet_cma():
             self._asked = np.clip(np.array(self.es.ask()), 0.0, 1.0)
         return self._asked[:, :1] if self.pad else self._asked
 
     def tell(self, values) -> None:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
+        with _quiet_cma():
             self.es.tell(list(self._asked), list(values))
+
+
+#: Serialises the calls into cma (see :class:`_Strategy`).
+_CMA_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _quiet_cma():
+    with _CMA_LOCK, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        yield
 
 
 def minimize(
@@ -231,10 +243,17 @@ def _cma_run(cma, evaluate, start_u, sigma0, stds_u, popsize, rng, budget, tolx,
     """One CMA-ES run in the unit box; returns why it stopped."""
     if budget <= 0:
         raise _Budget
+    # cma's own seeding reseeds numpy's *global* generator and samples from it, so two
+    # searches in one process (threads: Dask workers, the web server, a thread pool over
+    # tests) would draw from one interleaved stream and change each other's results. Each
+    # run gets a private generator instead: ``RandomState(seed).randn`` is the stream cma
+    # would have drawn after ``np.random.seed(seed)``, so a lone search is unchanged.
+    randn = np.random.RandomState(int(rng.integers(1, 2**31 - 1))).randn
     opts = {
         "bounds": [0.0, 1.0],
         "popsize": int(popsize),
-        "seed": int(rng.integers(1, 2**31 - 1)),
+        "seed": float("nan"),  # no global reseeding: the samples come from ``randn``
+        "randn": randn,
         "CMA_stds": list(stds_u),
         "maxfevals": int(budget),
         "tolx": tolx,
@@ -285,8 +304,7 @@ def _least_squares(evaluate, state, n, tolx) -> None:
     r0 = residual(start)
     if r0.size == 0:
         return
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
+    with np.errstate(all="ignore"):  # thread-local, unlike warnings.catch_warnings (see _Strategy)
         least_squares(residual, start, jac=jacobian, bounds=(0.0, 1.0), method="trf", x_scale="jac",
                       xtol=max(tolx * 1e-3, 1e-12), ftol=1e-12, gtol=1e-12)
 
@@ -306,8 +324,7 @@ def _nelder_mead(evaluate, state, n, max_evals, tolx) -> None:
     def f1(u: np.ndarray) -> float:
         return float(evaluate(np.clip(u, 0.0, 1.0)[None, :], "polish", -1)[0])
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
+    with np.errstate(all="ignore"):
         sp_minimize(f1, start, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n,
                     options={"maxfev": int(max_evals), "xatol": tolx, "fatol": 1e-14,
                              "initial_simplex": np.array(simplex), "adaptive": n > 4})
@@ -373,10 +390,14 @@ def race(
     best_f = [float(v) for v in f0]
     best_x = [b.copy() for b in base]
     strategies = []
+    # the racing strategies share one generator, reseeded as each is made (what cma's own
+    # seeding does to numpy's global one), but private to this race (see ``_cma_run``)
+    shared = np.random.RandomState()
     for b, stds_u in zip(base, per_start):
         u0 = np.clip((b[free] - lower[free]) / span[free], 0.0, 1.0)
+        shared.seed(int(rng.integers(1, 2**31 - 1)))
         strategies.append(_Strategy(cma, u0, 1.0, {
-            "bounds": [0.0, 1.0], "popsize": pop, "seed": int(rng.integers(1, 2**31 - 1)),
+            "bounds": [0.0, 1.0], "popsize": pop, "seed": float("nan"), "randn": shared.randn,
             "CMA_stds": list(stds_u), "tolx": 1e-6, "tolfun": 1e-14, "tolfunhist": 1e-14,
             "verbose": -9, "verb_log": 0, "verb_disp": 0}))
     alive = list(range(k))

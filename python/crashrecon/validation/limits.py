@@ -51,7 +51,7 @@ from .data import ROLES, RicsacTest
 from .frames import wrap_deg
 from .scenario import trajectory_layout
 from .settings import Settings
-from .trajectory import _base_spec, _evidence, _free, rest_errors, trajectory_tests
+from .trajectory import _base_spec, _evidence, _free, parallel_map, rest_errors, trajectory_tests
 
 __all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table", "twin_evidence", "twin_profile_table"]
 
@@ -74,15 +74,15 @@ def _profile_points(test: RicsacTest, settings: Settings, evidence: dict[str, An
     (``evidence``: the measured rest poses when None)."""
     lim, f = settings.limits, settings.forward
     measured = trajectory_layout(test).speeds
-    points = []
-    for k in lim.profile_factors:
+
+    def point(k: float) -> dict[str, Any]:
         layout = trajectory_layout(test, tuple(k * s for s in measured))
         spec = _base_spec(test, layout, settings, restitution=f.restitution, friction=f.friction, drag=(0.05, 0.05))
         fit = _fit_rests(test, spec, _free(layout, settings, speeds=False, drag_prior=None), settings,
                          lim.profile_budget, lim.profile_restarts, evidence=evidence)
-        points.append({"k": float(k), "delta_T": float(fit.delta_T), "simulations": int(fit.simulations),
-                       "values": fit.values})
-    return points
+        return {"k": float(k), "delta_T": float(fit.delta_T), "simulations": int(fit.simulations), "values": fit.values}
+
+    return parallel_map(point, list(lim.profile_factors), settings)
 
 
 def speed_profile_table(tests: list[RicsacTest], settings: Settings,

@@ -44,6 +44,18 @@ from .stats import summary
 __all__ = ["blind_table", "fitted_table", "forward_rule_table", "rest_errors", "trajectory_tests"]
 
 
+def parallel_map(fn: Callable[[Any], Any], items: list[Any], settings: Settings) -> list[Any]:
+    """``[fn(x) for x in items]``, up to ``BlindSettings.parallel_searches`` at once on threads
+    (the engine releases the GIL; the results, in order, do not depend on the count)."""
+    workers = max(1, int(settings.blind.parallel_searches))
+    if workers == 1 or len(items) < 2:
+        return [fn(x) for x in items]
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(min(workers, len(items))) as pool:
+        return list(pool.map(fn, items))
+
+
 def trajectory_tests(tests: list[RicsacTest]) -> list[RicsacTest]:
     """The tests with impact and rest geometry."""
     return [t for t in tests if t.has_geometry]
@@ -293,9 +305,9 @@ def _reconstruct(test: RicsacTest, settings: Settings, *, speeds: bool, drag_pri
     layout, spec, evidence, free = _problem(test, settings, speeds=speeds, drag_prior=drag_prior,
                                             wheel_locks=wheel_locks, crush_energy=crush_energy)
     seeds = [b.seed + k for k in range(b.blind_starts if speeds else 1)]
-    fits = [reconstruct(spec, evidence=evidence, free=free,
-                        seed=seed, max_evals=b.budget, restarts=b.restarts, extend=b.extend, threads=b.threads)
-            for seed in seeds]
+    fits = parallel_map(lambda seed: reconstruct(spec, evidence=evidence, free=free, seed=seed, max_evals=b.budget,
+                                                 restarts=b.restarts, extend=b.extend, threads=b.threads),
+                        seeds, settings)
     best = min(range(len(fits)), key=lambda k: fits[k].objective)
     fit = fits[best]
     values = fit.values
@@ -314,10 +326,14 @@ def fitted_table(tests: list[RicsacTest], settings: Settings, progress: Callable
     """Table 3a with the unknown post-impact conditions fitted (speeds as measured);
     ``wheel_locks``: the brake factors of the wheels the damage can jam are free too."""
     rows, fits = [], {}
-    for t in trajectory_tests(tests):
+    traj = trajectory_tests(tests)
+
+    def fit(t: RicsacTest) -> dict[str, Any]:
         if progress:
             progress(f"3a fitted{' with lock-ups' if wheel_locks else ''}: {t.id}")
-        out = _reconstruct(t, settings, speeds=False, drag_prior=None, wheel_locks=wheel_locks)
+        return _reconstruct(t, settings, speeds=False, drag_prior=None, wheel_locks=wheel_locks)
+
+    for t, out in zip(traj, parallel_map(fit, traj, settings)):
         fits[t.number] = {k: out[k] for k in ("values", "delta_T", "simulations", "at_bound")}
         fits[t.number]["valid_rest"] = [t.rest_valid(r)[0] for r in ROLES]
         if wheel_locks:
