@@ -51,7 +51,14 @@ from .data import ROLES, RicsacTest
 from .frames import wrap_deg
 from .scenario import trajectory_layout
 from .settings import Settings
-from .trajectory import _base_spec, _evidence, _free, parallel_map, rest_errors, trajectory_tests
+from .trajectory import (
+    _base_spec,
+    _evidence,
+    _free,
+    parallel_map,
+    rest_errors,
+    trajectory_tests,
+)
 
 __all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table", "twin_evidence", "twin_profile_table"]
 
