@@ -411,6 +411,15 @@ def _starts_cell(fit: dict[str, Any]) -> str:
                      for k, j in enumerate(js)) or "–"
 
 
+def _profile_cells(r: dict[str, Any]) -> list[str]:
+    """Test label and δ_T % at each speed factor of a 3c or 3f row, the smallest in bold."""
+    cells = [str(r["test"]) + ("" if r["in_statistics"] else " †")]
+    for p in r["points"]:
+        c = _f(100 * p["delta_T"], 1)
+        cells.append(f"**{c}**" if p["k"] == r["k_best"] else c)
+    return cells
+
+
 def _table3c(t: dict[str, Any]) -> str:
     prof = t.get("speed_profile") or {"pending": "not in this report"}
     out = ["### 3c — how well the rest poses fix the impact speeds (speed profile)\n"]
@@ -425,13 +434,8 @@ def _table3c(t: dict[str, Any]) -> str:
     head = ["test"] + [f"k = {_f(k, 1)}" for k in prof["factors"]] + ["k_best", "implied error %", "as good as measured"]
     rows = []
     for r in prof["tests"]:
-        cells = []
-        for p in r["points"]:
-            c = _f(100 * p["delta_T"], 1)
-            cells.append(f"**{c}**" if p["k"] == r["k_best"] else c)
         lo, hi = r["k_as_good"]
-        rows.append([str(r["test"]) + ("" if r["in_statistics"] else " †")] + cells +
-                    [_f(r["k_best"], 1), _f(r["implied_error_pct"], 0, True), f"{_f(lo, 1)}–{_f(hi, 1)}"])
+        rows.append(_profile_cells(r) + [_f(r["k_best"], 1), _f(r["implied_error_pct"], 0, True), f"{_f(lo, 1)}–{_f(hi, 1)}"])
     out.append(_table(head, rows))
     out.append(f"Implied speed error over the tests in the statistics: mean |error| {_f(prof['implied_mean_abs_pct'])} %, "
                f"max {_f(prof['implied_max_abs_pct'])} % (grid step {_f(prof['factors'][1] - prof['factors'][0], 1)}).\n")
@@ -465,13 +469,8 @@ def _table3f(t: dict[str, Any]) -> str:
             + ["twin k_best", "real δ_T at k = 1", "alike", "undetermined %"])
     rows = []
     for r in tw["tests"]:
-        cells = []
-        for p in r["points"]:
-            c = _f(100 * p["delta_T"], 1)
-            cells.append(f"**{c}**" if p["k"] == r["k_best"] else c)
         alike, und = _alike_cell(r, tw["factors"])
-        rows.append([str(r["test"]) + ("" if r["in_statistics"] else " †")] + cells +
-                    [_f(r["k_best"], 1), _f(100 * r["real_delta_T_at_one"], 1), alike, und])
+        rows.append(_profile_cells(r) + [_f(r["k_best"], 1), _f(100 * r["real_delta_T_at_one"], 1), alike, und])
     out.append(_table(head, rows))
     out.append(_twin_sentence(t) + "\n")
     return "\n".join(out)
@@ -601,6 +600,9 @@ def _energy_sentence(t: dict[str, Any]) -> str:
 
 #: The RICSAC series: staged tests 1 to 12 (Calspan for NHTSA, 1978).
 RICSAC_TESTS = tuple(range(1, 13))
+#: Why a test has no velocity data (the reference data's README and test 2's data file).
+_ABSENT_WHY = (((4, 9, 11), "tests 4, 9 and 11 are not in the transcribed source copy"),
+               ((2,), "test 2's accelerometers failed"))
 
 
 def _absent_sentence(c: dict[str, Any]) -> str:
@@ -610,9 +612,12 @@ def _absent_sentence(c: dict[str, Any]) -> str:
     absent = [n for n in RICSAC_TESTS if n not in present]
     if not absent:
         return ""
-    return (f" RICSAC {', '.join(str(n) for n in absent)} have no row: no available source gives their velocities "
-            "(the transcribed copy leaves out tests 4, 9 and 11, and test 2's accelerometers failed), so of the two nearly "
-            "collinear tests only RICSAC 12 is here, with its intervals.")
+    why = [text for tests, text in _ABSENT_WHY if any(n in absent for n in tests)]
+    text = (f" RICSAC {', '.join(str(n) for n in absent)} have no row: no available source gives their velocities"
+            + (f" ({'; '.join(why)})" if why else "") + ".")
+    if 11 in absent and 12 in present:
+        text += " Of the two nearly collinear tests only RICSAC 12 is here, with its intervals."
+    return text
 
 
 def _table4(t: dict[str, Any]) -> str:
