@@ -62,6 +62,10 @@ pub struct ImpactParams {
     pub restitution: f64,
     /// Inter-body friction coefficient μ (|P_t| ≤ μ P_n); negative values are used as 0.
     pub friction: f64,
+    /// Brach's impulse ratio as a fraction f of its critical value μ₀ (see [`brach_pim`]):
+    /// when set, the impulse is P_t = f μ₀ P_n with normal restitution and `friction` is
+    /// not used; f is clamped to [0, 1].
+    pub impulse_ratio: Option<f64>,
 }
 
 /// Guards of [`kudlich_slibar`] that fired.
@@ -124,6 +128,149 @@ pub struct ImpulseSolution {
     pub dv2: Vec2,
     /// Change of body 2's yaw rate, rad/s.
     pub dw2: f64,
+    /// Brach's critical impulse ratio μ₀ of this impact (with its ε): the ratio P_t/P_n that
+    /// ends the tangential relative velocity at zero, in the frame (t = ẑ × n, n); `None`
+    /// without an impulse.
+    pub critical_impulse_ratio: Option<f64>,
+    /// The impulse ratio μ = P_t/P_n of the impulse exchanged; `None` without an impulse.
+    pub impulse_ratio: Option<f64>,
+}
+
+impl ImpulseSolution {
+    /// μ/μ₀: 1 where the tangential relative velocity just reaches zero, below 1 for a
+    /// sideswipe (the bodies still slide past each other), above 1 where it reverses (the
+    /// Kudlich–Slibar full impact gives 1 + ε without t–n coupling). `None` without an
+    /// impulse or where μ₀ = 0 (no tangential relative velocity to stop).
+    pub fn impulse_ratio_fraction(&self) -> Option<f64> {
+        let (mu, mu0) = (self.impulse_ratio?, self.critical_impulse_ratio?);
+        let f = mu / mu0;
+        (mu0.abs() > 1e-12 && f.is_finite()).then_some(f)
+    }
+
+    /// Whether the impulse ratio stayed below its critical value (μ/μ₀ < 1): a sideswipe in
+    /// the sense of Brach, Brach & Pongetti (SAE 2014-01-0469).
+    pub fn sideswipe(&self) -> bool {
+        self.impulse_ratio_fraction().is_some_and(|f| f < 1.0 - 1e-9)
+    }
+}
+
+/// Brach's critical impulse ratio μ₀ = (K_nn u_t − (1+ε) K_tn u_n) / ((1+ε) K_tt u_n − K_tn u_t)
+/// for compliance entries K_tt, K_nn, K_tn and relative velocity (u_t, u_n): the ratio P_t/P_n
+/// with u′_n = −ε u_n for which u′_t = u_t + K_tt P_t + K_tn P_n = 0.
+fn critical_ratio(ktt: f64, knn: f64, ktn: f64, ut: f64, un: f64, e: f64) -> f64 {
+    (knn * ut - (1.0 + e) * ktn * un) / ((1.0 + e) * ktt * un - ktn * ut)
+}
+
+/// The impulse of an impact by the law its parameters select: Brach's impulse ratio
+/// ([`brach_pim`]) when `params.impulse_ratio` is set, otherwise Kudlich–Slibar
+/// ([`kudlich_slibar`]).
+pub fn impulse(b1: &ImpactBody, b2: &ImpactBody, point: Vec2, normal: Vec2, params: ImpactParams) -> ImpulseSolution {
+    match params.impulse_ratio {
+        Some(fraction) => brach_pim(b1, b2, point, normal, params.restitution, fraction),
+        None => kudlich_slibar(b1, b2, point, normal, params),
+    }
+}
+
+/// Brach's planar impact mechanics (R.M. Brach, SAE 830468, 1983; Brach & Brach, *Vehicle
+/// Accident Analysis and Reconstruction Methods*, SAE 2011): a point impulse fixed by the
+/// normal restitution ε (u′_n = −ε u_n) and the impulse ratio μ = P_t/P_n, given here as a
+/// fraction f of the critical ratio μ₀ ([`ImpulseSolution::critical_impulse_ratio`]), so
+/// that f = 1 ends the tangential relative velocity at zero and f < 1 is a sideswipe:
+/// P_n = −(1+ε) u_n / (K_nn + μ K_tn), P_t = μ P_n, μ = f μ₀.
+///
+/// Guards as [`kudlich_slibar`]: no impulse while separating or for degenerate input; a
+/// frictionless normal impulse (`frictionless_fallback`) where K_nn + μ K_tn ≤ 0, and
+/// (`energy_gain_rejected`) where the impulse would create energy. ε and f are clamped
+/// to [0, 1].
+///
+/// ```
+/// use crashrecon_core::collision::{brach_pim, ImpactBody};
+/// use crashrecon_core::geometry::Vec2;
+/// // a car sliding along a wall (x = 2) at 10 m/s while hitting it at 5 m/s
+/// let car = ImpactBody { inv_mass: 1.0 / 1500.0, inv_inertia: 0.0, cg: Vec2::ZERO,
+///                        velocity: Vec2::new(5.0, 10.0), yaw_rate: 0.0 };
+/// let wall = ImpactBody { inv_mass: 0.0, inv_inertia: 0.0, cg: Vec2::new(3.0, 0.0),
+///                         velocity: Vec2::ZERO, yaw_rate: 0.0 };
+/// let sol = brach_pim(&car, &wall, Vec2::new(2.0, 0.0), Vec2::new(-1.0, 0.0), 0.2, 0.5);
+/// // u′_n = −ε u_n and half the tangential velocity is taken out
+/// assert!((car.velocity.x + sol.dv1.x - (-1.0)).abs() < 1e-12);
+/// assert!((car.velocity.y + sol.dv1.y - 5.0).abs() < 1e-12);
+/// assert!(sol.sideswipe());
+/// ```
+pub fn brach_pim(b1: &ImpactBody, b2: &ImpactBody, point: Vec2, normal: Vec2, e: f64, fraction: f64) -> ImpulseSolution {
+    let body_ok = |b: &ImpactBody| {
+        b.inv_mass.is_finite()
+            && b.inv_inertia.is_finite()
+            && b.inv_mass >= 0.0
+            && b.inv_inertia >= 0.0
+            && b.cg.is_finite()
+            && b.velocity.is_finite()
+            && b.yaw_rate.is_finite()
+    };
+    let len = normal.norm();
+    if !(body_ok(b1) && body_ok(b2) && point.is_finite() && len.is_finite() && len > 1e-12 && e.is_finite() && fraction.is_finite()) {
+        return no_impulse(0.0, degenerate_flags());
+    }
+    let e = e.clamp(0.0, 1.0);
+    let f = fraction.clamp(0.0, 1.0);
+    // contact frame: unit normal n, tangent t = ẑ × n; lever arms r_k
+    let n = normal * (1.0 / len);
+    let t = n.perp();
+    let (r1, r2) = (point - b1.cg, point - b2.cg);
+    let u = point_velocity(b1, r1) - point_velocity(b2, r2);
+    let (ut, un) = (u.dot(t), u.dot(n));
+    // compliance matrix in (t, n), as in kudlich_slibar
+    let (d1t, d1n, d2t, d2n) = (r1.dot(t), r1.dot(n), r2.dot(t), r2.dot(n));
+    let (i1, i2) = (b1.inv_inertia, b2.inv_inertia);
+    let im = b1.inv_mass + b2.inv_mass;
+    let ktt = im + i1 * d1n * d1n + i2 * d2n * d2n;
+    let knn = im + i1 * d1t * d1t + i2 * d2t * d2t;
+    let ktn = -(i1 * d1t * d1n + i2 * d2t * d2n);
+    if !(knn > 0.0 && ktt.is_finite() && knn.is_finite() && ktn.is_finite() && ut.is_finite() && un.is_finite()) {
+        return no_impulse(un, degenerate_flags());
+    }
+    if un >= 0.0 {
+        return no_impulse(un, ImpactFlags::default());
+    }
+    let mut flags = ImpactFlags::default();
+    let mu0 = critical_ratio(ktt, knn, ktn, ut, un, e);
+    let mut mu = if mu0.is_finite() { f * mu0 } else { 0.0 };
+    // P_n = −(1+ε) u_n / (K_nn + μ K_tn)
+    let mut den = knn + mu * ktn;
+    if !(den > 0.0) {
+        flags.frictionless_fallback = true;
+        mu = 0.0;
+        den = knn;
+    }
+    let pn = -(1.0 + e) * un / den;
+    let mut p = t * (mu * pn) + n * pn;
+    let mut out = apply(b1, b2, r1, r2, u, p);
+    if out.energy < -ENERGY_REL_TOL * p.norm() * (u.norm() + out.u_after.norm()) {
+        flags.energy_gain_rejected = true;
+        mu = 0.0;
+        p = n * (-(1.0 + e) * un / knn);
+        out = apply(b1, b2, r1, r2, u, p);
+    }
+    let finite = p.is_finite() && out.dv1.is_finite() && out.dv2.is_finite() && out.dw1.is_finite()
+        && out.dw2.is_finite() && out.u_after.is_finite() && out.energy.is_finite();
+    if !finite {
+        return no_impulse(un, degenerate_flags());
+    }
+    let full = (mu - mu0).abs() <= 1e-9 * mu0.abs().max(1e-300) || mu0 == 0.0;
+    ImpulseSolution {
+        impulse: p,
+        kind: if full { ImpactKind::Full } else { ImpactKind::Sliding },
+        flags,
+        normal_velocity_before: un,
+        normal_velocity_after: out.u_after.dot(n),
+        energy_dissipated: out.energy.max(0.0),
+        dv1: out.dv1,
+        dw1: out.dw1,
+        dv2: out.dv2,
+        dw2: out.dw2,
+        critical_impulse_ratio: mu0.is_finite().then_some(mu0),
+        impulse_ratio: Some(mu),
+    }
 }
 
 /// Relative tolerance of the energy check (E_d below −tol·|P|·(|u| + |u′|) is a gain).
@@ -159,7 +306,7 @@ const ENERGY_REL_TOL: f64 = 1e-12;
 /// let wall = ImpactBody { inv_mass: 0.0, inv_inertia: 0.0, cg: Vec2::new(2.0, 0.0),
 ///                         velocity: Vec2::ZERO, yaw_rate: 0.0 };
 /// let sol = kudlich_slibar(&car, &wall, Vec2::new(2.0, 0.0), Vec2::new(-1.0, 0.0),
-///                          ImpactParams { restitution: 0.1, friction: 0.5 });
+///                          ImpactParams { restitution: 0.1, friction: 0.5, impulse_ratio: None });
 /// assert!((car.velocity.x + sol.dv1.x - (-1.5)).abs() < 1e-12);
 /// ```
 pub fn kudlich_slibar(
@@ -316,6 +463,9 @@ fn solve(
         return no_impulse(un, degenerate_flags());
     }
 
+    // Brach's critical ratio of this impact and the ratio exchanged (P_t / P_n)
+    let mu0 = critical_ratio(ktt, knn, ktn, ut, un, e);
+    let (pt_done, pn_done) = (p.dot(t), p.dot(n));
     ImpulseSolution {
         impulse: p,
         kind,
@@ -328,6 +478,8 @@ fn solve(
         dw1: out.dw1,
         dv2: out.dv2,
         dw2: out.dw2,
+        critical_impulse_ratio: mu0.is_finite().then_some(mu0),
+        impulse_ratio: (pn_done > 0.0).then(|| pt_done / pn_done).filter(|m| m.is_finite()),
     }
 }
 
@@ -420,6 +572,8 @@ fn no_impulse(un: f64, flags: ImpactFlags) -> ImpulseSolution {
         dw1: 0.0,
         dv2: Vec2::ZERO,
         dw2: 0.0,
+        critical_impulse_ratio: None,
+        impulse_ratio: None,
     }
 }
 
@@ -457,6 +611,7 @@ mod tests {
         ImpactParams {
             restitution: e,
             friction: mu,
+            impulse_ratio: None,
         }
     }
 
@@ -1025,5 +1180,65 @@ mod tests {
         ) {
             check_invariants(&b1, &b2, v(px, py), Vec2::from_angle(angle), e, mu, TangentRule::OpposeSlip);
         }
+    }
+    #[test]
+    fn brach_critical_impulse_ratio_ends_tangential_slip_and_keeps_normal_restitution() {
+        let (b1, b2, p, n) = oblique_pair();
+        for e in [0.0, 0.15, 0.4] {
+            let sol = brach_pim(&b1, &b2, p, n, e, 1.0);
+            let (u, u2) = (rel_velocity(&b1, &b2, p), rel_velocity(&after(&b1, sol.dv1, sol.dw1), &after(&b2, sol.dv2, sol.dw2), p));
+            let t = n.perp();
+            // u′_t = 0 at μ = μ₀, u′_n = −ε u_n
+            assert!(u2.dot(t).abs() < 1e-9 * u.norm(), "e {e}: u′_t {}", u2.dot(t));
+            assert!((u2.dot(n) + e * u.dot(n)).abs() < 1e-9 * u.norm());
+            assert_eq!(sol.kind, ImpactKind::Full);
+            assert!(!sol.sideswipe());
+            assert!((sol.impulse_ratio_fraction().unwrap() - 1.0).abs() < 1e-9);
+            // the impulse ratio exchanged is P_t / P_n in (t, n)
+            let ratio = sol.impulse.dot(t) / sol.impulse.dot(n);
+            assert!((sol.impulse_ratio.unwrap() - ratio).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn brach_impulse_ratio_below_critical_is_a_sideswipe_that_keeps_part_of_the_slip() {
+        let (b1, b2, p, n) = oblique_pair();
+        let t = n.perp();
+        let u_t = rel_velocity(&b1, &b2, p).dot(t);
+        let mut last = 0.0;
+        for f in [0.0, 0.3, 0.7, 0.95] {
+            let sol = brach_pim(&b1, &b2, p, n, 0.1, f);
+            let u2 = rel_velocity(&after(&b1, sol.dv1, sol.dw1), &after(&b2, sol.dv2, sol.dw2), p).dot(t);
+            // the slip keeps its sign and shrinks as f grows
+            assert!(u2 * u_t > 0.0, "f {f}");
+            assert!(f == 0.0 || u2.abs() < last, "f {f}");
+            last = u2.abs();
+            assert!(sol.sideswipe(), "f {f}");
+            assert_eq!(sol.kind, ImpactKind::Sliding);
+            if f > 0.0 {
+                assert!((sol.impulse_ratio_fraction().unwrap() - f).abs() < 1e-12);
+            }
+            assert!(sol.energy_dissipated >= 0.0);
+        }
+    }
+
+    #[test]
+    fn kudlich_slibar_records_its_impulse_ratio_against_brach_critical_value() {
+        // no t–n coupling (impulse through both CGs): a full impact reverses the slip to
+        // −ε u_t, so μ/μ₀ = 1 + ε; a sliding one stays below 1 (a sideswipe)
+        let b1 = body(1500.0, 2400.0, v(0.0, 0.0), v(10.0, 3.0), 0.0);
+        let b2 = body(1500.0, 2400.0, v(4.0, 0.0), v(0.0, 0.0), 0.0);
+        let (p, n) = (v(2.0, 0.0), v(-1.0, 0.0));
+        let full = kudlich_slibar(&b1, &b2, p, n, params(0.2, 1.0));
+        assert_eq!(full.kind, ImpactKind::Full);
+        assert!((full.impulse_ratio_fraction().unwrap() - 1.2).abs() < 1e-9);
+        assert!(!full.sideswipe());
+        let sliding = kudlich_slibar(&b1, &b2, p, n, params(0.2, 0.05));
+        assert_eq!(sliding.kind, ImpactKind::Sliding);
+        assert!(sliding.sideswipe());
+        assert!((sliding.impulse_ratio.unwrap().abs() - 0.05).abs() < 1e-12);
+        // the parameter selects the law
+        let by_ratio = impulse(&b1, &b2, p, n, ImpactParams { impulse_ratio: Some(0.5), ..params(0.2, 0.1) });
+        assert!((by_ratio.impulse_ratio_fraction().unwrap() - 0.5).abs() < 1e-12);
     }
 }

@@ -198,7 +198,7 @@ pub fn exchange_impulse(
     let b1 = collision_body(model, state, Partner::Vehicle(vehicle));
     let b2 = collision_body(model, state, partner);
     let normal = oriented_normal(tangent, &b1, &b2, point);
-    let sol = collision::kudlich_slibar(&b1, &b2, point, normal, params);
+    let sol = collision::impulse(&b1, &b2, point, normal, params);
 
     // energy split between the bodies: equal force, springs in series ⇒ E₁/E₂ = k₂/k₁
     let k1 = model.vehicles[vehicle].crush_stiffness;
@@ -254,6 +254,10 @@ pub fn exchange_impulse(
         normal_velocity_before: sol.normal_velocity_before,
         normal_velocity_after: sol.normal_velocity_after,
         energy_dissipated: sol.energy_dissipated,
+        critical_impulse_ratio: sol.critical_impulse_ratio,
+        impulse_ratio: sol.impulse_ratio,
+        impulse_ratio_fraction: sol.impulse_ratio_fraction(),
+        sideswipe: sol.sideswipe(),
         flags: sol.flags.names(),
         bodies,
     }
@@ -478,6 +482,7 @@ fn fire(
     let params = ImpactParams {
         restitution: c.restitution,
         friction: c.friction,
+        impulse_ratio: c.impulse_ratio,
     };
     let rec = exchange_impulse(model, state, pair.vehicle, pair.partner, point, tangent, params, true);
     push_impact(rec, impacts, events);

@@ -169,6 +169,8 @@ pub struct ExplicitImpact {
     pub restitution: f64,
     /// Inter-body μ.
     pub friction: f64,
+    /// Brach's impulse ratio as a fraction of μ₀ (replaces μ when set).
+    pub impulse_ratio: Option<f64>,
 }
 
 /// Automatic contact options, validated.
@@ -182,6 +184,8 @@ pub struct ContactOptions {
     pub restitution: f64,
     /// μ.
     pub friction: f64,
+    /// Brach's impulse ratio as a fraction of μ₀ (replaces μ when set).
+    pub impulse_ratio: Option<f64>,
     /// Offset added to the overlap centroid, m.
     pub point_offset: Vec2,
     /// Fixed plane tangent (world) instead of the overlap geometry.
@@ -418,6 +422,10 @@ impl Model {
             penetration_time: in_range("contact.penetration_time", c.penetration_time, 0.0, 0.5)?,
             restitution: in_range("contact.restitution", c.restitution, 0.0, 1.0)?,
             friction: in_range("contact.friction", c.friction, 0.0, 5.0)?,
+            impulse_ratio: match c.impulse_ratio {
+                Some(f) => Some(in_range("contact.impulse_ratio", f, 0.0, 1.0)?),
+                None => None,
+            },
             point_offset: Vec2::new(
                 finite("contact.point_offset[0]", c.point_offset[0])?,
                 finite("contact.point_offset[1]", c.point_offset[1])?,
@@ -450,6 +458,10 @@ impl Model {
                 plane_tangent: Vec2::from_angle(finite(&format!("{f}.plane_angle"), im.plane_angle)?),
                 restitution: in_range(&format!("{f}.restitution"), im.restitution, 0.0, 1.0)?,
                 friction: in_range(&format!("{f}.friction"), im.friction, 0.0, 5.0)?,
+                impulse_ratio: match im.impulse_ratio {
+                    Some(r) => Some(in_range(&format!("{f}.impulse_ratio"), r, 0.0, 1.0)?),
+                    None => None,
+                },
             });
         }
         // stable sort keeps the given order for equal times

@@ -97,6 +97,19 @@ pub struct ImpactRecord {
     pub normal_velocity_after: f64,
     /// Kinetic energy dissipated, J (≥ 0).
     pub energy_dissipated: f64,
+    /// Brach's critical impulse ratio μ₀ (P_t/P_n that ends the tangential relative velocity
+    /// at zero, with this impact's ε; tangent t = ẑ × normal); `None` without an impulse.
+    pub critical_impulse_ratio: Option<f64>,
+    /// The impulse ratio μ = P_t/P_n exchanged, same frame; `None` without an impulse.
+    pub impulse_ratio: Option<f64>,
+    /// μ/μ₀: 1 = the tangential relative velocity just reached zero, < 1 a sideswipe, > 1
+    /// reversed (Kudlich–Slibar full impacts: 1 + ε without t–n coupling); `None` without
+    /// an impulse or tangential velocity.
+    pub impulse_ratio_fraction: Option<f64>,
+    /// `true` when the impulse ratio stayed below its critical value (μ/μ₀ < 1): the bodies
+    /// still slide past each other after the impulse (Brach's sideswipe); `false` for a
+    /// full impact.
+    pub sideswipe: bool,
     /// Guards that fired (see `collision::kudlich_slibar`).
     pub flags: Vec<String>,
     /// Body 1 and, for vehicle–vehicle impacts, body 2.

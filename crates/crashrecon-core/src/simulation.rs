@@ -208,6 +208,7 @@ impl<'m> Simulation<'m> {
             let params = ImpactParams {
                 restitution: im.restitution,
                 friction: im.friction,
+                impulse_ratio: im.impulse_ratio,
             };
             let rec = contact::exchange_impulse(
                 m,

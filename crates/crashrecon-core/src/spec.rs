@@ -412,6 +412,11 @@ pub struct ImpactSpec {
     /// Inter-vehicle friction μ (≥ 0).
     #[serde(default = "default_inter_friction")]
     pub friction: f64,
+    /// Brach's impulse ratio as a fraction of its critical value μ₀ (0..1; 1 = the
+    /// tangential relative velocity ends at zero, < 1 a sideswipe). When set, the impulse
+    /// follows Brach's planar impact mechanics and `friction` is not used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impulse_ratio: Option<f64>,
 }
 
 /// Automatic contact detection.
@@ -430,6 +435,10 @@ pub struct ContactSpec {
     /// Inter-body friction μ used for detected impacts.
     #[serde(default = "default_inter_friction")]
     pub friction: f64,
+    /// Brach's impulse ratio as a fraction of μ₀ for detected impacts (0..1); replaces
+    /// `friction` when set (see [`ImpactSpec::impulse_ratio`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impulse_ratio: Option<f64>,
     /// Impulse point offset added to the overlap centroid, world frame, m.
     #[serde(default)]
     pub point_offset: [f64; 2],
@@ -568,6 +577,7 @@ impl Default for ContactSpec {
             penetration_time: default_penetration_time(),
             restitution: default_restitution(),
             friction: default_inter_friction(),
+            impulse_ratio: None,
             point_offset: [0.0, 0.0],
             plane_angle: None,
             secondary_point: SecondaryPoint::default(),
