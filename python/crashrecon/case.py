@@ -284,8 +284,6 @@ def _sequence_model(name: str, value_type: Any, doc: str) -> type[_Model]:
 
 SteerSequence = _sequence_model("SteerSequence", Q("angle", ge=-math.pi / 2, le=math.pi / 2),
                                 "Road-wheel steer angle of the front wheels (+ = left).")
-SteeringWheelSequence = _sequence_model("SteeringWheelSequence", Q("angle", ge=-6 * math.pi, le=6 * math.pi),
-                                        "Steering-wheel angle (+ = left), divided by the vehicle's `steer_ratio`.")
 BrakeSequence = _sequence_model("BrakeSequence", Fraction,
                                 "Brake factor: fraction of the available friction (0 = free, 1 = locked).")
 ForceSequence = _sequence_model("ForceSequence", Q("force", ge=0, le=1e6),
@@ -354,6 +352,43 @@ def _scalar_brake(raw: Any) -> Any:
     return _scalar_sequence(raw)
 
 
+class SteeringWheelSequence(_Model):
+    """Steering-wheel angle (+ = left, counter-clockwise), turned into the road-wheel angle by
+    the vehicle's `steer_ratio` or `steering.map`: a piecewise-linear sequence (`at`, `value`,
+    held constant outside; a single value means that value from the start), or an EDR
+    record's pre-crash steering-wheel angles played back (`edr`, the index of the case's
+    `edr` entry of this vehicle, with `trigger_at`, the simulation time of the record's
+    t = 0; needs `over: time`). The recorded series is applied as recorded, linear between
+    samples and held outside them: the pre-impact path is then the vehicle dynamics' answer
+    to the driver's recorded steering, not a drawn path (docs/edr.md)."""
+
+    at: Optional[list[RawValue]] = Field(None, min_length=1, description="Abscissae, strictly increasing: times (s) when the vehicle's inputs are `over: time`, distances travelled by the CG (m) when `over: distance`.")
+    value: Optional[list[Q("angle", ge=-6 * math.pi, le=6 * math.pi)]] = Field(None, min_length=1, description="Steering-wheel angles at `at` (+ = left).")
+    edr: Optional[int] = Field(None, ge=0, description="Or: index (from 0) of the case's `edr` entry, of this vehicle, whose pre-crash `steering_wheel` channel is played back (needs `over: time`).")
+    trigger_at: Optional[Q("time", ge=0, le=3600)] = Field(None, description="With `edr`: the simulation time of the record's trigger (its t = 0); sample time s is applied at `trigger_at` + s.")
+
+    @model_validator(mode="after")
+    def _one_source(self):
+        errors = []
+        sequence = self.at is not None or self.value is not None
+        if sequence and self.edr is not None:
+            errors.append((("edr",), "give the angles as `at`/`value` or as `edr`, not both", None))
+        elif not sequence and self.edr is None:
+            errors.append(((), "give the angles (`at` and `value`) or an EDR record (`edr`, `trigger_at`)", None))
+        elif sequence and (self.at is None) != (self.value is None):
+            missing = "value" if self.value is None else "at"
+            errors.append(((missing,), "required together with `" + ("at" if missing == "value" else "value") + "`", None))
+        elif sequence and len(self.at) != len(self.value):
+            errors.append((("value",), f"must have as many entries as `at` ({len(self.at)}), got {len(self.value)}", self.value))
+        if self.edr is not None and self.trigger_at is None:
+            errors.append((("trigger_at",), "is required with `edr`: the simulation time of the record's trigger (t = 0)", None))
+        if self.edr is None and self.trigger_at is not None:
+            errors.append((("trigger_at",), "is only used with `edr`", None))
+        if errors:
+            raise _errors(errors, "SteeringWheelSequence")
+        return self
+
+
 class FollowSpeed(_Model):
     """A driver that follows a target forward speed (`crates/crashrecon-core/src/driver.rs`,
     docs/edr.md): each step it asks the acceleration dv*/dt + (v* − u)/`time_constant` and
@@ -405,7 +440,7 @@ class Inputs(_Model):
     )
     steer: _seq(SteerSequence) = Field(None, description="Road-wheel steer angle sequence (front wheels, + = left).")
     steering_wheel: _seq(SteeringWheelSequence) = Field(
-        None, description="Steering-wheel angle sequence (+ = left); needs the vehicle's `steer_ratio`. Exclusive with `steer`."
+        None, description="Steering-wheel angle sequence (+ = left), or an EDR record's recorded steering (`edr`, `trigger_at`); needs the vehicle's `steer_ratio` or `steering.map`. Exclusive with `steer`."
     )
     brake: Annotated[Optional[Brake], BeforeValidator(_scalar_brake, json_schema_input_type=Optional[Union[float, str, Brake]])] = Field(
         None, description="Brake factors (fraction of available friction; 1 = locked)."
@@ -423,9 +458,11 @@ class Inputs(_Model):
         if self.follow_speed is not None:
             if self.follow_speed.edr is not None and self.over != "time":
                 errors.append((("follow_speed", "edr"), "an EDR record's speeds are over time: needs `over: time`", None))
+        if self.steering_wheel is not None and self.steering_wheel.edr is not None and self.over != "time":
+            errors.append((("steering_wheel", "edr"), "an EDR record's steering angles are over time: needs `over: time`", None))
         seqs: list[tuple[tuple, Any]] = []
         for name in ("steer", "steering_wheel", "drive_force"):
-            if getattr(self, name) is not None:
+            if getattr(self, name) is not None and getattr(self, name).at is not None:
                 seqs.append(((name,), getattr(self, name)))
         if self.follow_speed is not None and self.follow_speed.at is not None:
             seqs.append((("follow_speed",), self.follow_speed))
@@ -793,8 +830,17 @@ class Partner(_Model):
         return self
 
 
+_FRICTION_DOC = ("Inter-body friction mu (impulse ratio limit |T| <= mu N of the Kudlich-Slibar impulse; up to 5 as in "
+                 "the core: Brach's fitted impulse ratios reach 2-3.1 in small-overlap crashes, SAE 2014-01-0469).")
+_IMPULSE_RATIO_DOC = ("Brach's impulse ratio as a fraction of its critical value mu0 (0 ... 1): 1 ends the tangential "
+                      "relative velocity at the impulse point at zero (a full impact), below 1 the bodies still slide past "
+                      "each other (a sideswipe; Brach, Brach & Pongetti, SAE 2014-01-0469: 0.72-0.96 in small-overlap "
+                      "sideswipes). When given, the impulse follows Brach's planar impact mechanics and `friction` is "
+                      "not used.")
+
+
 class Impact(_Model):
-    """An explicitly placed impact (Kudlich-Slibar impulse at one point)."""
+    """An explicitly placed impact (Kudlich-Slibar impulse, or Brach's impulse ratio, at one point)."""
 
     vehicle: Ref = Field(description="Body 1: vehicle index (from 0) or name.")
     partner: Partner = Field(description="Body 2: `{vehicle: …}` or `{obstacle: …}`.")
@@ -802,7 +848,8 @@ class Impact(_Model):
     point: CoordinatePoint = Field(description="Impulse point [x, y], world frame at `time`.")
     plane_angle: Q("angle", ge=-100 * math.pi, le=100 * math.pi) = Field(description="Direction of the contact plane (its tangent) from world +X; the normal is oriented towards body 1.")
     restitution: Fraction = Field(0.1, description="Coefficient of restitution epsilon (0 … 1).")
-    friction: Q("dimensionless", ge=0, le=2) = Field(0.5, description="Inter-body friction mu (impulse ratio limit).")
+    friction: Q("dimensionless", ge=0, le=5) = Field(0.5, description=_FRICTION_DOC)
+    impulse_ratio: Optional[Q("dimensionless", ge=0, le=1)] = Field(None, description=_IMPULSE_RATIO_DOC)
 
 
 class Contact(_Model):
@@ -811,7 +858,9 @@ class Contact(_Model):
     enabled: StrictBool = Field(True, description="Check outlines for overlap every step.")
     penetration_time: Q("time", ge=0, le=1) = Field(0.05, description="Time from first contact to the impulse exchange (PC-Crash: 45-60 ms).")
     restitution: Fraction = Field(0.1, description="Epsilon used for detected impacts.")
-    friction: Q("dimensionless", ge=0, le=2) = Field(0.5, description="Inter-body mu used for detected impacts.")
+    friction: Q("dimensionless", ge=0, le=5) = Field(0.5, description="Inter-body mu used for detected impacts (up to 5, see `impacts[].friction`).")
+    impulse_ratio: Optional[Q("dimensionless", ge=0, le=1)] = Field(
+        None, description="Brach's impulse ratio mu/mu0 used for detected impacts instead of `friction` (see `impacts[].impulse_ratio`).")
     point_offset: Point = Field((0.0, 0.0), description="Offset [x, y] added to the overlap centroid, world frame.")
     plane_angle: Optional[Q("angle", ge=-100 * math.pi, le=100 * math.pi)] = Field(None, description="Fixed contact-plane angle (world) instead of the one from the overlap geometry.")
     secondary_point: Literal["centroid", "fastest_approach"] = Field(
@@ -1916,18 +1965,20 @@ def _check_references(data: dict) -> tuple[dict[tuple, int], list[Problem]]:
         if isinstance(item, dict) and item.get("vehicle") is not None:
             edr_vehicle[j] = check(("edr", j, "vehicle"), item["vehicle"], vehicles, "vehicle")
     # a driver that follows an EDR record: the record must exist and be of that vehicle
+    # (and a steering wheel that plays one back)
     for i, vehicle in enumerate(data.get("vehicles") if isinstance(data.get("vehicles"), list) else []):
         inputs = vehicle.get("inputs") if isinstance(vehicle, dict) else None
-        follow = inputs.get("follow_speed") if isinstance(inputs, dict) else None
-        k = follow.get("edr") if isinstance(follow, dict) else None
-        if not isinstance(k, int) or isinstance(k, bool) or k < 0:
-            continue
-        loc = format_path(("vehicles", i, "inputs", "follow_speed", "edr"))
-        count = len(edr) if isinstance(edr, list) else 0
-        if k >= count:
-            problems.append(Problem(loc, f"no edr entry {k}: the case has {count} (indices from 0)"))
-        elif edr_vehicle.get(k) is not None and edr_vehicle[k] != i:
-            problems.append(Problem(loc, f"edr[{k}] is the record of vehicle {edr_vehicle[k]}, not of this vehicle ({i})"))
+        for name in ("follow_speed", "steering_wheel"):
+            driver = inputs.get(name) if isinstance(inputs, dict) else None
+            k = driver.get("edr") if isinstance(driver, dict) else None
+            if not isinstance(k, int) or isinstance(k, bool) or k < 0:
+                continue
+            loc = format_path(("vehicles", i, "inputs", name, "edr"))
+            count = len(edr) if isinstance(edr, list) else 0
+            if k >= count:
+                problems.append(Problem(loc, f"no edr entry {k}: the case has {count} (indices from 0)"))
+            elif edr_vehicle.get(k) is not None and edr_vehicle[k] != i:
+                problems.append(Problem(loc, f"edr[{k}] is the record of vehicle {edr_vehicle[k]}, not of this vehicle ({i})"))
     avoidance = data.get("avoidance")
     if isinstance(avoidance, dict):
         if avoidance.get("vehicle") is not None:

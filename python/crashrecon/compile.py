@@ -131,6 +131,8 @@ def _vehicle(case: Case, i: int, origins: _Origins) -> dict[str, Any]:
                 seq = getattr(inputs.brake, wheel)
                 brake.append(_sequence(seq.at, seq.value) if seq is not None else _sequence([0.0], [0.0]))
                 origins.add(f"{vp}.inputs.brake[{k}]", f"{cp}.inputs.brake.{wheel}")
+    if inputs.steering_wheel is not None and inputs.steering_wheel.edr is not None:
+        origins.add(f"{vp}.inputs.steering_wheel", f"{cp}.inputs.steering_wheel.edr")
     if inputs.follow_speed is not None:
         # the core's target is the case's `at`/`value`, or the followed record
         origins.add(f"{vp}.inputs.follow_speed.target",
@@ -169,7 +171,7 @@ def _vehicle(case: Case, i: int, origins: _Origins) -> dict[str, Any]:
         "inputs": {
             "over": inputs.over,
             "steer": _sequence(inputs.steer.at, inputs.steer.value) if inputs.steer else None,
-            "steering_wheel": _sequence(inputs.steering_wheel.at, inputs.steering_wheel.value) if inputs.steering_wheel else None,
+            "steering_wheel": _steering_wheel(case, i, inputs.steering_wheel) if inputs.steering_wheel else None,
             "brake": brake,
             "abs": inputs.abs,
             "drive_force": _sequence(inputs.drive_force.at, inputs.drive_force.value) if inputs.drive_force else None,
@@ -177,6 +179,24 @@ def _vehicle(case: Case, i: int, origins: _Origins) -> dict[str, Any]:
         },
     }
     return spec
+
+
+def _steering_wheel(case: Case, i: int, wheel: Any) -> dict[str, list[float]]:
+    """The core's steering-wheel sequence: as given, or an EDR record's pre-crash
+    steering-wheel angles at `trigger_at` + their sample times (samples without an angle are
+    left out)."""
+    if wheel.edr is None:
+        return _sequence(wheel.at, wheel.value)
+    where = f"vehicles[{i}].inputs.steering_wheel.edr"
+    record = case.edr[wheel.edr].loaded
+    pre = record.pre_crash if record is not None else None
+    if pre is None or "steering_wheel" not in pre.channels:
+        raise CaseError([Problem(where, f"edr[{wheel.edr}] has no pre-crash steering_wheel channel to play back")], case.source)
+    times, angles = pre.time, pre.channels["steering_wheel"]
+    keep = [k for k in range(len(times)) if math.isfinite(float(times[k])) and math.isfinite(float(angles[k]))]
+    if not keep:
+        raise CaseError([Problem(where, f"edr[{wheel.edr}] has no recorded steering-wheel angle to play back")], case.source)
+    return _sequence([float(wheel.trigger_at) + float(times[k]) for k in keep], [float(angles[k]) for k in keep])
 
 
 def _follow_speed(case: Case, i: int, follow: Any) -> dict[str, Any]:
@@ -224,6 +244,8 @@ def compile_with_origins(case: Case) -> tuple[dict[str, Any], _Origins]:
             "plane_angle": imp.plane_angle,
             "restitution": imp.restitution,
             "friction": imp.friction,
+            # absent unless given, so that the spec (and its hash) of a case without it is unchanged
+            **({"impulse_ratio": imp.impulse_ratio} if imp.impulse_ratio is not None else {}),
         })
     c = case.contact
     s = case.simulation
@@ -238,6 +260,7 @@ def compile_with_origins(case: Case) -> tuple[dict[str, Any], _Origins]:
             "penetration_time": c.penetration_time,
             "restitution": c.restitution,
             "friction": c.friction,
+            **({"impulse_ratio": c.impulse_ratio} if c.impulse_ratio is not None else {}),
             "point_offset": _point(c.point_offset),
             "plane_angle": c.plane_angle,
             "secondary_point": c.secondary_point,
@@ -383,6 +406,8 @@ def spec_paths(case: Case, path: str) -> list[str] | None:
                     return [f"{vp}.inputs.brake[{k}]{format_path(('x',) + loc[5:])[1:]}"]
                 return None
             if name in ("steer", "steering_wheel", "drive_force") and getattr(v.inputs, name) is not None:
+                if getattr(getattr(v.inputs, name), "edr", None) is not None:
+                    return None  # a played-back record: its samples are data, not parameters
                 return [f"{vp}.{format_path(loc[2:])}"]
         return None
     if head == "simulation":

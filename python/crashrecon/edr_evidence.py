@@ -18,7 +18,8 @@ Each entry gives up to three kinds of item:
   simulated |Δv| of the trigger impact (the collision model's impulse is instantaneous: the
   whole Δv); tolerance the hypot of the Δv channels' tolerances; with
   ``error_sources.pulse_truncation`` the record is a lower bound, only a simulated Δv below it
-  is penalised.
+  is penalised. A record with one Δv channel only is compared as that signed component of the
+  simulated Δv in the vehicle frame (:func:`simulated_delta_v_component`).
 
 **Alignment.** The trigger is the impulse of the vehicle's first simulated impact (or the
 entry's ``impact``). The recorder samples asynchronously and its trigger is not the model's
@@ -80,6 +81,11 @@ class EdrTerms:
     taus: np.ndarray
     impact: Optional[int]
     before_start: str
+    #: ``None``: ``dv`` is the resultant |Δv| (the record holds both Δv channels);
+    #: ``"longitudinal"`` / ``"lateral"``: the record holds only that channel, ``dv`` is its
+    #: signed value (vehicle frame, + = forward / left), compared with the same component of
+    #: the simulated Δv (many recorders store only the longitudinal Δv)
+    dv_component: Optional[str] = None
 
 
 def prepare(entry: Any, index: int) -> EdrTerms:
@@ -108,20 +114,27 @@ def prepare(entry: Any, index: int) -> EdrTerms:
         else:
             onset = 0.5 * float(pre.time[on - 1] + pre.time[on])
             tol_onset = 0.5 * float(pre.time[on] - pre.time[on - 1])
-    dv = dv_time = direction = None
+    dv = dv_time = direction = component = None
     tol_dv = 0.0
     pulse = rec.crash_pulse
     if "delta_v" in uses and pulse is not None:
+        has_lon, has_lat = "delta_v_longitudinal" in pulse.channels, "delta_v_lateral" in pulse.channels
         lon = np.nan_to_num(pulse.channels.get("delta_v_longitudinal", np.zeros_like(pulse.time)))
         lat = np.nan_to_num(pulse.channels.get("delta_v_lateral", np.zeros_like(pulse.time)))
         mag = np.hypot(lon, lat)
         if entry.delta_v_time is None:
             i = int(np.argmax(mag))
             dv_time, dv, direction = float(pulse.time[i]), float(mag[i]), float(math.atan2(lat[i], lon[i]))
+            x, y = float(lon[i]), float(lat[i])
         else:
             t = float(entry.delta_v_time)
             x, y = float(np.interp(t, pulse.time, lon)), float(np.interp(t, pulse.time, lat))
             dv_time, dv, direction = t, math.hypot(x, y), math.atan2(y, x)
+        if has_lon != has_lat:
+            # one channel only: the resultant of the simulation would be compared with one of
+            # its components, so compare that component instead (signed)
+            component = "longitudinal" if has_lon else "lateral"
+            dv, direction = (x, None) if has_lon else (y, None)
         tol_dv = math.hypot(*(rec.tolerance(c) for c in ("delta_v_longitudinal", "delta_v_lateral") if c in pulse.channels))
         if tol_dv <= 0:
             tol_dv = 0.5 * 0.1  # no stated resolution: 0.1 m/s steps
@@ -130,7 +143,16 @@ def prepare(entry: Any, index: int) -> EdrTerms:
     label = entry.label or f"EDR of vehicle {entry.vehicle}"
     return EdrTerms(index, int(entry.vehicle), label, uses, stated, recorded, allowance, rec.tolerance("speed"),
                     onset, tol_onset, onset_note, dv, dv_time, tol_dv, bool(rec.header.error_sources.pulse_truncation),
-                    direction, taus, entry.impact, entry.before_start)
+                    direction, taus, entry.impact, entry.before_start, component)
+
+
+def simulated_delta_v_component(body: Mapping, component: str) -> float:
+    """One component of a body's simulated Δv in its vehicle frame at the impulse (ISO 8855:
+    + = forward / left), from the impact record's world Δv and the body's heading."""
+    dvx, dvy = (float(c) for c in _get(body, "delta_v"))
+    heading = float(_get(body, "pose")[2])
+    c, s = math.cos(heading), math.sin(heading)
+    return c * dvx + s * dvy if component == "longitudinal" else -s * dvx + c * dvy
 
 
 def trigger_of(terms: EdrTerms, impacts: list[Any]) -> tuple[int, Mapping] | None:
@@ -239,6 +261,8 @@ def compare_edr(case: Any, result: Any, spec: Mapping[str, Any] | None = None) -
         if terms.dv is not None:
             dv_item = _base(terms, "edr_delta_v", "delta_v", "delta_v")
             dv_item["measured"] = {"delta_v": terms.dv, "time": terms.dv_time, "direction": terms.dv_direction}
+            if terms.dv_component is not None:
+                dv_item["measured"]["component"] = terms.dv_component
             dv_item["tolerance"] = {"delta_v": terms.tol_dv}
         own = speed_items + [x for x in (onset_item, dv_item) if x is not None]
         trig = trigger_of(terms, impacts)
@@ -294,8 +318,12 @@ def compare_edr(case: Any, result: Any, spec: Mapping[str, Any] | None = None) -
                 onset_item["residual"]["time"] = float(onset_r[best])
                 _finish(onset_item)
         if dv_item is not None:
-            sim = float(_get(body, "delta_v_magnitude"))
-            r = sim - terms.dv
+            if terms.dv_component is None:
+                sim = float(_get(body, "delta_v_magnitude"))
+                r = sim - terms.dv
+            else:
+                sim = simulated_delta_v_component(body, terms.dv_component)
+                r = sim - terms.dv if not terms.dv_lower_bound else abs(sim) - abs(terms.dv)
             if terms.dv_lower_bound:
                 r = min(r, 0.0)
                 dv_item["note"] = "pulse truncated: the record is a lower bound"

@@ -34,9 +34,11 @@ def parse_spec_rs() -> tuple[dict[str, dict[str, tuple[str, str | None]]], dict[
         default = None
         for line in m.group(2).splitlines():
             line = line.strip()
-            d = re.match(r'#\[serde\(default(?: = "(\w+)")?\)\]', line)
+            d = re.match(r'#\[serde\(default(?: = "(\w+)")?(, skip_serializing_if = "Option::is_none")?\)\]', line)
             if d:
                 default = d.group(1) or "Default"
+                if d.group(2):
+                    default = "Omitted"  # absent from the JSON when None: older specs stay unchanged
             f = re.match(r"pub (\w+): (.+),$", line)
             if f:
                 fields[f.group(1)] = (f.group(2).strip(), default)
@@ -57,6 +59,12 @@ def parse_spec_rs() -> tuple[dict[str, dict[str, tuple[str, str | None]]], dict[
 
 
 STRUCTS, ENUMS, FNS = parse_spec_rs()
+
+
+def written(struct: str) -> set[str]:
+    """The fields the compiler must always write: all but those serde leaves out when None
+    (added later, so that a spec without them, and its hash, is unchanged)."""
+    return {f for f, (_, default) in STRUCTS[struct].items() if default != "Omitted"}
 
 # struct-like enum variants (fields read from the source by hand: the parser keeps it simple)
 RECTANGLE_FIELDS = {"length", "width", "front_overhang"}
@@ -140,8 +148,23 @@ def test_compiled_spec_matches_the_core_contract():
         assert set(v["initial"]) == set(STRUCTS["InitialStateSpec"])
         assert set(v["inputs"]) == set(STRUCTS["InputsSpec"])
     assert set(spec["options"]) == set(STRUCTS["OptionsSpec"])
-    assert set(spec["contact"]) == set(STRUCTS["ContactSpec"])
+    assert set(spec["contact"]) == written("ContactSpec")
+    for imp in spec["impacts"]:
+        assert set(imp) == written("ImpactSpec")
     json.loads(spec_json(spec))
+
+
+def test_an_impulse_ratio_is_written_only_where_the_case_gives_one():
+    assert {"impulse_ratio"} <= set(STRUCTS["ImpactSpec"]) - written("ImpactSpec")
+    assert {"impulse_ratio"} <= set(STRUCTS["ContactSpec"]) - written("ContactSpec")
+    data = base()
+    data["impacts"][0]["impulse_ratio"] = 0.8
+    data["contact"] = {"impulse_ratio": 0.6}
+    spec = compiled(data)
+    check(spec, "ScenarioSpec", "spec")
+    assert spec["impacts"][0]["impulse_ratio"] == pytest.approx(0.8)
+    assert spec["contact"]["impulse_ratio"] == pytest.approx(0.6)
+    assert set(spec["impacts"][0]) == set(STRUCTS["ImpactSpec"])
 
 
 def test_compiled_values_are_si_and_radians():

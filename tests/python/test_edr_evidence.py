@@ -18,7 +18,7 @@ BRAKING = EXAMPLES / "edr" / "braking-abs-edr.yaml"
 
 
 def _record(stated, speeds_kmh, brake, *, interval=0.5, uncertainty=0.5, resolution="0.01 km/h", wheel_slip=True,
-            pulse=None, truncated=False):
+            pulse=None, pulse_lateral=None, truncated=False):
     rec = {"format": "crashrecon-edr/1", "synthetic": "test", "recorder": {"make": "Test"},
            "trigger": {"kind": "deployment"},
            "pre_crash": {"sample_interval": f"{interval} s", "time_uncertainty": f"{uncertainty} s",
@@ -29,6 +29,9 @@ def _record(stated, speeds_kmh, brake, *, interval=0.5, uncertainty=0.5, resolut
     if pulse is not None:
         rec["crash_pulse"] = {"sample_interval": "10 ms", "window": "100 ms",
                               "table": {"time [ms]": [0, 50, 100], "delta_v_longitudinal [km/h]": pulse}}
+        if pulse_lateral is not None:
+            rec["crash_pulse"]["table"]["delta_v_lateral [km/h]"] = pulse_lateral
+            rec["channels"]["delta_v_lateral"] = {"resolution": "1 km/h"}
     return rec
 
 
@@ -119,14 +122,41 @@ def test_brake_onset_is_the_midpoint_between_the_off_and_on_samples_against_the_
 
 def test_peak_delta_v_is_compared_with_the_collision_model_and_a_truncated_pulse_is_a_lower_bound(truth):
     dv = truth["body"]["delta_v_magnitude"] * 3.6
-    rec = _record([-0.5, 0.0], [40, 39], [True, True], pulse=[0, round(dv - 3), round(dv - 3)])
+    # both channels recorded: the peak resultant against the simulated |Δv|
+    rec = _record([-0.5, 0.0], [40, 39], [True, True], pulse=[0, -round(dv - 3), -round(dv - 3)], pulse_lateral=[0, 0, 0])
     (item,) = _items(_case_with(truth, {"vehicle": 0, "use": ["delta_v"], "record": rec}), truth, "edr_delta_v")
     assert item["measured"]["delta_v"] == pytest.approx(round(dv - 3) / 3.6)
+    assert "component" not in item["measured"]
     assert item["residual"]["delta_v"] == pytest.approx((dv - round(dv - 3)) / 3.6)
-    assert item["tolerance"]["delta_v"] == pytest.approx(0.5 / 3.6)
+    assert item["tolerance"]["delta_v"] == pytest.approx(math.hypot(0.5, 0.5) / 3.6)
     rec["error_sources"]["pulse_truncation"] = True
     (item,) = _items(_case_with(truth, {"vehicle": 0, "use": ["delta_v"], "record": rec}), truth, "edr_delta_v")
     assert item["residual"]["delta_v"] == 0.0 and item["within_tolerance"]
+
+
+def test_a_record_with_only_the_longitudinal_delta_v_is_compared_with_that_signed_component(truth):
+    from crashrecon.edr_evidence import simulated_delta_v_component
+
+    body = truth["body"]
+    # the striking car's Δv in its own frame (ISO 8855: + forward, + left), from the world Δv
+    h = body["pose"][2]
+    lon = math.cos(h) * body["delta_v"][0] + math.sin(h) * body["delta_v"][1]
+    lat = -math.sin(h) * body["delta_v"][0] + math.cos(h) * body["delta_v"][1]
+    assert simulated_delta_v_component(body, "longitudinal") == pytest.approx(lon)
+    assert simulated_delta_v_component(body, "lateral") == pytest.approx(lat)
+    assert lon < 0 and math.hypot(lon, lat) == pytest.approx(body["delta_v_magnitude"])  # it is slowed
+    recorded = round(lon * 3.6 + 2)  # km/h, negative, stored at 1 km/h
+    rec = _record([-0.5, 0.0], [40, 39], [True, True], pulse=[0, recorded, recorded])
+    (item,) = _items(_case_with(truth, {"vehicle": 0, "use": ["delta_v"], "record": rec}), truth, "edr_delta_v")
+    assert item["measured"]["component"] == "longitudinal"
+    assert item["measured"]["delta_v"] == pytest.approx(recorded / 3.6)
+    assert item["simulated"]["delta_v"] == pytest.approx(lon)
+    assert item["residual"]["delta_v"] == pytest.approx(lon - recorded / 3.6)
+    assert item["tolerance"]["delta_v"] == pytest.approx(0.5 / 3.6)
+    # the wrong sign is a miss, not a match of magnitudes
+    rec = _record([-0.5, 0.0], [40, 39], [True, True], pulse=[0, -recorded, -recorded])
+    (item,) = _items(_case_with(truth, {"vehicle": 0, "use": ["delta_v"], "record": rec}), truth, "edr_delta_v")
+    assert item["residual"]["delta_v"] == pytest.approx(lon + recorded / 3.6) and not item["within_tolerance"]
 
 
 def test_samples_before_the_simulation_start_are_skipped_or_compared_with_the_initial_speed(truth):

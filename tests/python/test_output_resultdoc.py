@@ -24,7 +24,8 @@ VEHICLE_KEYS = {"index", "name", "rest_pose", "rest_heading_deg", "rest_heading_
                 "final_speed"}
 IMPACT_KEYS = {"index", "time", "vehicle", "vehicle_name", "partner", "partner_name",
                "automatic", "kind", "point", "normal", "impulse", "impulse_magnitude",
-               "normal_velocity_before", "normal_velocity_after", "energy_dissipated", "flags",
+               "normal_velocity_before", "normal_velocity_after", "energy_dissipated",
+               "critical_impulse_ratio", "impulse_ratio", "impulse_ratio_fraction", "sideswipe", "flags",
                "bodies"}
 BODY_KEYS = {"vehicle", "name", "pose", "heading_deg", "velocity_before", "velocity_after",
              "speed_before", "speed_after", "delta_v", "delta_v_magnitude", "delta_v_kmh",

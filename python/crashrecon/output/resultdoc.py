@@ -297,6 +297,10 @@ def _impact_entry(
         "normal_velocity_before": record.get("normal_velocity_before"),
         "normal_velocity_after": record.get("normal_velocity_after"),
         "energy_dissipated": record.get("energy_dissipated"),
+        "critical_impulse_ratio": record.get("critical_impulse_ratio"),
+        "impulse_ratio": record.get("impulse_ratio"),
+        "impulse_ratio_fraction": record.get("impulse_ratio_fraction"),
+        "sideswipe": record.get("sideswipe"),
         "flags": list(record.get("flags") or []),
         "bodies": [_body_entry(b, names) for b in record.get("bodies") or []],
     }

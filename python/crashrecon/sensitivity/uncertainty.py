@@ -405,6 +405,10 @@ def _edr_delta_v_terms(prepared: PreparedCase, k_sigma: float, used: list[dict[s
         if t.dv_lower_bound:
             unused.append(f"edr[{i}].delta_v: a truncated pulse is a lower bound, not a Gaussian measurement")
             continue
+        if t.dv_component is not None:
+            unused.append(f"edr[{i}].delta_v: the record holds only the {t.dv_component} Δv, and the batch summary "
+                          "has only the resultant |Δv| (the fit and the evidence check compare the component)")
+            continue
         body = next(b for b, rec in enumerate(impacts[trig[0]]["bodies"]) if int(rec["vehicle"]) == t.vehicle)
         used.append({"kind": "delta_v", "index": i, "impact": trig[0], "body": body, "value": t.dv,
                      "sigma": t.tol_dv / k_sigma, "label": f"{t.label}: Δv"})

@@ -316,7 +316,11 @@ export class Panel {
       if (inputs.steering_wheel !== undefined && inputs.steering_wheel !== null) {
         const sw = inputs.steering_wheel;
         if (isScalar(sw)) card.append(this.field("steering wheel", `${base}.inputs.steering_wheel.value[0]`, "angle", { editPath: `${base}.inputs.steering_wheel` }));
-        else this.sequence(card, `${base}.inputs.steering_wheel`, atKind, "angle", sw, "steering wheel");
+        else if (sw && typeof sw === "object" && sw.edr !== undefined && sw.edr !== null) {
+          // played back from an EDR record (docs/edr.md): its samples are data; the trigger time is editable
+          card.append(h("div", { class: "muted", text: `steering wheel played back from edr[${sw.edr}]` }));
+          card.append(this.field("record trigger at", `${base}.inputs.steering_wheel.trigger_at`, "time"));
+        } else this.sequence(card, `${base}.inputs.steering_wheel`, atKind, "angle", sw, "steering wheel");
       } else if (steer === undefined || steer === null) {
         card.append(h("div", { class: "row" }, h("button", { text: "+ steer sequence", onclick: () => this.app.edit([{ op: "set", path: `${base}.inputs.steer`, text: { at: [over === "distance" ? "0 m" : "0 s"], value: ["0 deg"] } }]) })));
       } else if (isScalar(steer)) {
