@@ -9,6 +9,7 @@
 #
 #   crashrecon edr check examples/edr/braking-abs-striking.csv -o edr.png
 #   crashrecon avoidance examples/edr/braking-abs-edr.yaml --hazard-distance "45 m" --speed-limit "50 km/h"
+#   (the options as in the avoidance section below; an option given overrides the section)
 schema: crashrecon/1
 name: ABS braking into a stopped car, EDR of the striking car (synthetic)
 vehicles:
@@ -25,3 +26,12 @@ road:
   mu: 0.8
 contact: {enabled: true, penetration_time: 50 ms, restitution: 0.1, friction: 0.5}
 simulation: {t_max: 12 s}
+edr:
+  # the record as evidence: speeds (one-sided while ABS braking: wheel slip reads low), the
+  # brake-switch onset, and the crash-pulse delta-v at the end of its window (the peak of a
+  # noisy pulse is biased high, docs/edr.md)
+  - {vehicle: Striking, file: braking-abs-striking.csv, delta_v_time: 250 ms, before_start: initial_speed}
+avoidance:
+  vehicle: Striking
+  hazard: {distance: 45 m}
+  speed_limit: 50 km/h

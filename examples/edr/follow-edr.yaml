@@ -33,4 +33,4 @@ contact: {enabled: true, penetration_time: 50 ms, restitution: 0.1, friction: 0.
 simulation: {t_max: 12 s}
 edr:
   - {label: ACM record of the striking car (synthetic), vehicle: Striking, file: braking-abs-striking.csv,
-     use: [speed]}
+     use: [speed], before_start: initial_speed}

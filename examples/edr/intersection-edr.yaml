@@ -5,8 +5,7 @@
 # pins the approach speed, the rests do not.
 #
 #   crashrecon edr check examples/edr/intersection-eastbound.csv -o edr.png
-#   crashrecon avoidance examples/edr/intersection-edr.yaml --sight-line "-6 m, -6 m, 6 m, -6 m" \
-#       --speed-limit "40 km/h" --friction "0.7, 0.8"
+#   crashrecon avoidance examples/edr/intersection-edr.yaml     # the avoidance section below
 schema: crashrecon/1
 name: Intersection, EDR of the eastbound car (synthetic)
 vehicles:
@@ -26,13 +25,24 @@ contact: {enabled: true, penetration_time: 50 ms, restitution: 0.1, friction: 0.
 simulation: {t_max: 12 s}
 evidence:
   rest:
-    - {label: Eastbound rest (illustrative), vehicle: Eastbound, position: [5 m, 1 m], heading: 10 deg,
+    # SYNTHETIC like the record: this case's simulated rests rounded to 0.5 m and 5 deg, given
+    # wide tolerances (3 m, 20 deg) as if the rests were poorly documented
+    - {label: Eastbound rest (synthetic), vehicle: Eastbound, position: [2.5 m, 2 m], heading: 105 deg,
        tolerance: {position: 3 m, heading: 20 deg}}
-    - {label: Northbound rest (illustrative), vehicle: Northbound, position: [6 m, 4 m], heading: 60 deg,
+    - {label: Northbound rest (synthetic), vehicle: Northbound, position: [5.5 m, 2 m], heading: 25 deg,
        tolerance: {position: 3 m, heading: 20 deg}}
-  speeds:
-    - {label: EDR speed at trigger - 0.5 s (synthetic record), vehicle: Eastbound, time: 0.35 s, speed: 50 km/h,
-       tolerance: 1.5 km/h}
+edr:
+  # the record as evidence: its pre-crash speeds (1 km/h) at their times relative to the
+  # trigger, the trigger aligned with the first simulated impulse within the record's stated
+  # time uncertainty (docs/edr.md)
+  - {vehicle: Eastbound, file: intersection-eastbound.csv, use: [speed], before_start: initial_speed}
+avoidance:
+  # could the eastbound driver have stopped after seeing the northbound car cross the
+  # sight line 6 m south of the crossing? (crashrecon avoidance CASE; docs/avoidance.md)
+  vehicle: Eastbound
+  hazard: {sight_line: [[-6 m, -6 m], [6 m, -6 m]], crossed_by: Northbound}
+  speed_limit: 40 km/h
+  friction: [0.7, 0.8]
 free:
   - {path: "vehicles[0].initial.speed", bounds: [30 km/h, 70 km/h]}
   - {path: "vehicles[1].initial.speed", bounds: [10 km/h, 50 km/h]}

@@ -42,6 +42,8 @@ __all__ = [
     "Hazard",
     "PerceptionReaction",
     "analyse",
+    "analyse_case_section",
+    "html_sections",
     "impact_speed",
     "stopping_distance",
     "trajectories",
@@ -380,6 +382,19 @@ def analyse(case: Any, result: Any, *, vehicle: int, hazard: Hazard, prt: Percep
                            deterministic, monte_carlo, samples, seed, trajs, speed_sd)
 
 
+def analyse_case_section(case: Any, result: Any, *, samples: int = 10000, seed: int = 0) -> Optional[AvoidanceResult]:
+    """The analysis the case's ``avoidance:`` section asks for (no command-line overrides:
+    what the report of a case shows), or None when the case has none. The braking friction
+    defaults to ``road.mu``."""
+    section = getattr(case, "avoidance", None)
+    if section is None:
+        return None
+    mu = list(section.friction) if section.friction is not None else [case.road.mu]
+    return analyse(case, result, vehicle=int(section.vehicle), hazard=section.hazard.to_hazard(),
+                   prt=section.prt_model(), friction=(float(mu[0]), float(mu[-1])), speed_limit=section.speed_limit,
+                   speed_sd=float(section.speed_sd), samples=samples, seed=seed)
+
+
 def _mc(v: np.ndarray, t_r: np.ndarray, a: np.ndarray, d: np.ndarray) -> dict[str, float]:
     s = stopping_distance(v, t_r, a)
     avoided = d >= s
@@ -474,11 +489,12 @@ def _km_h(x: float) -> str:
     return f"{x * 3.6:.1f} km/h"
 
 
-def render_html(r: AvoidanceResult, png: bytes) -> str:
-    """A standalone page in the style of the case report."""
+def html_sections(r: AvoidanceResult, png: bytes, level: int = 2) -> list[str]:
+    """The analysis as HTML blocks (inputs, counterfactuals, diagram) with headings of
+    ``level``: the body of the standalone page and the avoidance section of the case report."""
     from html import escape
 
-    from .output.report import _CSS, _kv_table, _png_data_uri, _table
+    from .output.report import _kv_table, _png_data_uri, _table
 
     s = r.summary()
     rows = []
@@ -507,20 +523,32 @@ def render_html(r: AvoidanceResult, png: bytes) -> str:
         ("braking friction μ<sub>b</sub>", f"{r.friction[0]:.2f} … {r.friction[1]:.2f} (uniform), a = μ<sub>b</sub> g"),
         ("Monte Carlo", f"{r.samples} samples, seed {r.seed}"),
     ])
-    body = [
-        f"<h1>{escape(r.case_name)}: avoidance analysis</h1>",
-        '<p class="muted">crashrecon avoidance · closed-form straight braking from the simulated speed at perception '
-        "(docs/avoidance.md)</p>",
-        "<h2>Inputs</h2>", inputs,
-        "<h2>Counterfactuals</h2>", counter,
+    h = f"h{level}"
+    return [
+        f"<{h}>Inputs</{h}>", inputs,
+        f"<{h}>Counterfactuals</{h}>", counter,
         "<p>Avoided means the vehicle stops before reaching the position where it was at the impact "
         "(S = v t<sub>r</sub> + v²/(2a) ≤ d); otherwise it reaches it at v<sub>i</sub> = √(v² − 2a(d − v t<sub>r</sub>)). "
         "The other vehicle is taken to follow its simulated path; whether it would have cleared the conflict point "
         "in time is not assessed.</p>",
-        "<h2>Time–distance diagram</h2>",
+        f"<{h}>Time–distance diagram</{h}>",
         f'<figure><img alt="time-distance diagram" src="{_png_data_uri(png)}"><figcaption>Positions along each CG path '
         "relative to the impact position; the shaded band is the median perception–reaction time; dashed: braking at "
         "perception + reaction.</figcaption></figure>",
+    ]
+
+
+def render_html(r: AvoidanceResult, png: bytes) -> str:
+    """A standalone page in the style of the case report."""
+    from html import escape
+
+    from .output.report import _CSS
+
+    body = [
+        f"<h1>{escape(r.case_name)}: avoidance analysis</h1>",
+        '<p class="muted">crashrecon avoidance · closed-form straight braking from the simulated speed at perception '
+        "(docs/avoidance.md)</p>",
+        *html_sections(r, png, level=2),
     ]
     return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"generator\" content=\"crashrecon\">\n"
             f"<title>{escape(r.case_name)} · avoidance</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"

@@ -78,3 +78,24 @@ def test_tbone_vehicles_collide():
 
     result = engine.simulate(compile_case(load_case(EXAMPLES / "tbone-90deg-auto.yaml")))
     assert result.impacts and result.impacts[0]["automatic"]
+
+
+EDR_EXAMPLES = sorted((EXAMPLES / "edr").glob("*.yaml"))
+
+
+@requires_core
+@pytest.mark.parametrize("path", EDR_EXAMPLES, ids=lambda p: p.name)
+def test_edr_example_meets_every_item_of_its_own_evidence(path):
+    # the EDR examples carry their record as `edr:` evidence and every item, record and
+    # other evidence alike, is within its tolerance when the case is simulated as written
+    from crashrecon import engine
+    from crashrecon.evidence import evaluate_evidence
+
+    case = load_case(path)
+    assert case.edr, f"{path.name} has no edr: evidence"
+    ev = evaluate_evidence(case, engine.simulate(compile_case(case)))
+    assert any(i["kind"].startswith("edr_") for i in ev["items"])
+    missed = [(i["label"], i["kind"], i["normalised_error"]) for i in ev["items"]
+              if i["normalised_error"] is not None and not i["within_tolerance"]]
+    assert not missed
+    assert ev["summary"]["evaluated"] == ev["summary"]["items"]  # nothing skipped

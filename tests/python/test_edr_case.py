@@ -9,6 +9,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+import yaml
 
 from case_helpers import EXAMPLES, requires_core
 from crashrecon.case import case_hash, case_to_dict, load_case, loads_case
@@ -16,6 +17,18 @@ from crashrecon.errors import CaseError
 
 EDR = EXAMPLES / "edr"
 INTERSECTION = EDR / "intersection-edr.yaml"
+
+
+def _without_sections(path: Path) -> str:
+    """The example's text without its `edr` and `avoidance` sections, which the tests add
+    back in other forms."""
+    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    data.pop("edr", None)
+    data.pop("avoidance", None)
+    return yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+
+
+BASE = _without_sections(INTERSECTION)
 
 INLINE = """
 edr:
@@ -35,7 +48,7 @@ edr:
 def _case_in(tmp_path: Path, extra: str) -> Path:
     shutil.copy(EDR / "intersection-eastbound.csv", tmp_path / "intersection-eastbound.csv")
     path = tmp_path / "case.yaml"
-    path.write_text(INTERSECTION.read_text(encoding="utf-8") + extra, encoding="utf-8")
+    path.write_text(BASE + extra, encoding="utf-8")
     return path
 
 
@@ -60,17 +73,17 @@ def test_edr_section_reads_a_record_file_relative_to_the_case_and_an_inline_reco
     entry = case.edr[0]
     assert entry.vehicle == 1 and entry.use == ["speed", "delta_v"] and entry.impact == 0
     assert entry.loaded.tolerance("speed") == pytest.approx(1.5 / 3.6)
-    inline = loads_case(INTERSECTION.read_text(encoding="utf-8") + INLINE, source=str(INTERSECTION))
+    inline = loads_case(BASE + INLINE, source=str(INTERSECTION))
     record = inline.edr[0].loaded
     assert inline.edr[0].vehicle == 0 and inline.edr[0].trigger_uncertainty == pytest.approx(0.02)
     assert record.brake_onset() == 0.0 and record.speed_at(-0.25) == pytest.approx(49.5 / 3.6)
 
 
 def test_cases_without_the_new_sections_keep_their_normalised_form_and_hash():
-    case = load_case(INTERSECTION)
+    case = loads_case(BASE, source=str(INTERSECTION))
     data = case_to_dict(case)
     assert "edr" not in data and "avoidance" not in data
-    with_empty = loads_case(INTERSECTION.read_text(encoding="utf-8") + "\nedr: []\n", source=str(INTERSECTION))
+    with_empty = loads_case(BASE + "\nedr: []\n", source=str(INTERSECTION))
     assert case_hash(with_empty) == case_hash(case)
 
 
@@ -107,7 +120,9 @@ def test_avoidance_takes_hazard_and_options_from_the_case_section_as_from_the_op
     path = _case_in(tmp_path, section)
     by_case = _cli("avoidance", str(path), "-o", "a", "--samples", "2000", cwd=tmp_path)
     assert by_case.exit_code == 0, by_case.output
-    by_options = _cli("avoidance", str(INTERSECTION), "-o", "b", "--samples", "2000", "--vehicle", "Eastbound",
+    plain = tmp_path / "plain"
+    plain.mkdir()
+    by_options = _cli("avoidance", str(_case_in(plain, "")), "-o", "b", "--samples", "2000", "--vehicle", "Eastbound",
                       "--sight-line", "-6 m, -6 m, 6 m, -6 m", "--crossed-by", "Northbound", "--distance-tolerance", "1 m",
                       "--speed-limit", "40 km/h", "--prt", "1 s, 2 s", "--friction", "0.7, 0.8", "--speed-sd", "1 km/h",
                       cwd=tmp_path)
@@ -121,3 +136,46 @@ def test_avoidance_takes_hazard_and_options_from_the_case_section_as_from_the_op
     assert over.exit_code == 0, over.output
     c = json.loads((tmp_path / "c" / "avoidance.json").read_text())
     assert c["deterministic"]["speed_limit"]["speed_m_s"] == pytest.approx(30 / 3.6)
+
+
+@requires_core
+def test_the_report_of_a_case_with_an_avoidance_section_shows_the_same_analysis_as_the_command(tmp_path):
+    from crashrecon.avoidance import analyse_case_section
+
+    example = EDR / "braking-abs-edr.yaml"
+    done = _cli("report", str(example), "-o", str(tmp_path / "report.html"), cwd=tmp_path)
+    assert done.exit_code == 0, done.output
+    html = (tmp_path / "report.html").read_text(encoding="utf-8")
+    assert "<h2>Avoidance analysis</h2>" in html and "<h3>Time–distance diagram</h3>" in html
+    by_command = _cli("avoidance", str(example), "-o", "a", cwd=tmp_path)
+    assert by_command.exit_code == 0, by_command.output
+    summary = json.loads((tmp_path / "a" / "avoidance.json").read_text())
+    # the section's P(avoid) at the speed limit and as driven are the command's (same seed, samples)
+    for key in ("actual_speed", "speed_limit"):
+        assert f'{100 * summary["monte_carlo"][key]["p_avoid"]:.1f} %</td>' in html
+    # and the section reads the case's settings, not defaults
+    from crashrecon import engine
+    from crashrecon.compile import compile_case
+
+    case = load_case(example)
+    r = analyse_case_section(case, engine.simulate(compile_case(case)))
+    assert r is not None and r.speed_limit == pytest.approx(50 / 3.6) and r.hazard.distance == pytest.approx(45.0)
+
+
+@requires_core
+def test_a_report_names_an_avoidance_analysis_it_cannot_evaluate_and_has_none_without_a_section(tmp_path):
+    # a vehicle without an impact: the section says why, the report is still written
+    data = yaml.safe_load(BASE)
+    data["vehicles"][1]["initial"]["x"] = "40 m"  # the northbound car crosses far from the eastbound one
+    text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True) + "\navoidance:\n  hazard: {distance: 20 m}\n"
+    path = _case_in(tmp_path, "")
+    path.write_text(text, encoding="utf-8")
+    done = _cli("report", str(path), "-o", "r.html", cwd=tmp_path)
+    assert done.exit_code == 0, done.output
+    html = (tmp_path / "r.html").read_text(encoding="utf-8")
+    assert "<h2>Avoidance analysis</h2>" in html and "Not evaluated:" in html
+    # without a section: no avoidance section at all
+    (tmp_path / "plain").mkdir()
+    done = _cli("report", str(_case_in(tmp_path / "plain", "")), "-o", "p.html", cwd=tmp_path)
+    assert done.exit_code == 0, done.output
+    assert "Avoidance analysis" not in (tmp_path / "p.html").read_text(encoding="utf-8")

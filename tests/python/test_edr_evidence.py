@@ -45,6 +45,9 @@ def truth():
     case = load_case(BRAKING)
     data = case_to_dict(case)
     data["vehicles"][0]["inputs"]["abs"] = False
+    # the example's own record and avoidance sections are not part of these tests' truth
+    data.pop("edr", None)
+    data.pop("avoidance", None)
     case = parse_case(data)
     spec = compile_case(case)
     result = simulate(spec)

@@ -101,6 +101,7 @@ def _edr_case(trigger_at: str = "5 s", vehicle: int = 0, example: tuple[str, str
     car["initial"]["x"] = "-80 m"
     car["inputs"] = {"follow_speed": {"edr": 0, "trigger_at": trigger_at}}
     data["vehicles"] = [car]
+    data.pop("avoidance", None)  # the example's own, about the other vehicle too
     data["evidence"] = {}
     data["free"] = []
     data["edr"][0]["use"] = ["speed"]
