@@ -352,6 +352,28 @@ def _scalar_brake(raw: Any) -> Any:
     return _scalar_sequence(raw)
 
 
+def _sequence_or_edr(model: Any, as_sequence: str, the_sequence: str, title: str) -> None:
+    """An input given either as a sequence (`at` with `value`) or as a played-back EDR record
+    (`edr` with `trigger_at`), never both: every problem of that choice, raised together."""
+    errors = []
+    sequence = model.at is not None or model.value is not None
+    if sequence and model.edr is not None:
+        errors.append((("edr",), f"give {as_sequence} or as `edr`, not both", None))
+    elif not sequence and model.edr is None:
+        errors.append(((), f"give {the_sequence} or an EDR record (`edr`, `trigger_at`)", None))
+    elif sequence and (model.at is None) != (model.value is None):
+        missing = "value" if model.value is None else "at"
+        errors.append(((missing,), "required together with `" + ("at" if missing == "value" else "value") + "`", None))
+    elif sequence and len(model.at) != len(model.value):
+        errors.append((("value",), f"must have as many entries as `at` ({len(model.at)}), got {len(model.value)}", model.value))
+    if model.edr is not None and model.trigger_at is None:
+        errors.append((("trigger_at",), "is required with `edr`: the simulation time of the record's trigger (t = 0)", None))
+    if model.edr is None and model.trigger_at is not None:
+        errors.append((("trigger_at",), "is only used with `edr`", None))
+    if errors:
+        raise _errors(errors, title)
+
+
 class SteeringWheelSequence(_Model):
     """Steering-wheel angle (+ = left, counter-clockwise), turned into the road-wheel angle by
     the vehicle's `steer_ratio` or `steering.map`: a piecewise-linear sequence (`at`, `value`,
@@ -369,23 +391,7 @@ class SteeringWheelSequence(_Model):
 
     @model_validator(mode="after")
     def _one_source(self):
-        errors = []
-        sequence = self.at is not None or self.value is not None
-        if sequence and self.edr is not None:
-            errors.append((("edr",), "give the angles as `at`/`value` or as `edr`, not both", None))
-        elif not sequence and self.edr is None:
-            errors.append(((), "give the angles (`at` and `value`) or an EDR record (`edr`, `trigger_at`)", None))
-        elif sequence and (self.at is None) != (self.value is None):
-            missing = "value" if self.value is None else "at"
-            errors.append(((missing,), "required together with `" + ("at" if missing == "value" else "value") + "`", None))
-        elif sequence and len(self.at) != len(self.value):
-            errors.append((("value",), f"must have as many entries as `at` ({len(self.at)}), got {len(self.value)}", self.value))
-        if self.edr is not None and self.trigger_at is None:
-            errors.append((("trigger_at",), "is required with `edr`: the simulation time of the record's trigger (t = 0)", None))
-        if self.edr is None and self.trigger_at is not None:
-            errors.append((("trigger_at",), "is only used with `edr`", None))
-        if errors:
-            raise _errors(errors, "SteeringWheelSequence")
+        _sequence_or_edr(self, "the angles as `at`/`value`", "the angles (`at` and `value`)", "SteeringWheelSequence")
         return self
 
 
@@ -409,23 +415,7 @@ class FollowSpeed(_Model):
 
     @model_validator(mode="after")
     def _one_target(self):
-        errors = []
-        sequence = self.at is not None or self.value is not None
-        if sequence and self.edr is not None:
-            errors.append((("edr",), "give the target as `at`/`value` or as `edr`, not both", None))
-        elif not sequence and self.edr is None:
-            errors.append(((), "give the target speeds (`at` and `value`) or an EDR record (`edr`, `trigger_at`)", None))
-        elif sequence and (self.at is None) != (self.value is None):
-            missing = "value" if self.value is None else "at"
-            errors.append(((missing,), "required together with `" + ("at" if missing == "value" else "value") + "`", None))
-        elif sequence and len(self.at) != len(self.value):
-            errors.append((("value",), f"must have as many entries as `at` ({len(self.at)}), got {len(self.value)}", self.value))
-        if self.edr is not None and self.trigger_at is None:
-            errors.append((("trigger_at",), "is required with `edr`: the simulation time of the record's trigger (t = 0)", None))
-        if self.edr is None and self.trigger_at is not None:
-            errors.append((("trigger_at",), "is only used with `edr`", None))
-        if errors:
-            raise _errors(errors, "FollowSpeed")
+        _sequence_or_edr(self, "the target as `at`/`value`", "the target speeds (`at` and `value`)", "FollowSpeed")
         return self
 
 
