@@ -18,6 +18,8 @@ ROOTS = ("docs/", "python/", "crates/", "tests/", "examples/", "benchmarks/", "s
 #: Folders a path in a doc may be relative to: the doc's own, the repository, and the core
 #: crate (ARCHITECTURE.md lists the crate's `tests/` and `examples/`).
 BASES = (REPO, REPO / "crates" / "crashrecon-core")
+#: The reference material beside the checkout, where CI keeps it; a clone elsewhere has none.
+SHARED = REPO.parent / "shared"
 
 _CODE = re.compile(r"`([^`\s]+)`")
 _LINK = re.compile(r"\]\(([^)\s#]+)(?:#[^)]*)?\)")
@@ -50,6 +52,8 @@ def test_every_path_a_doc_cites_exists():
     missing = []
     for doc in _docs():
         for path in _cited_paths(doc.read_text(encoding="utf-8")):
+            if path.startswith("../shared/") and not SHARED.is_dir():
+                continue  # the reference material is not beside this checkout: nothing to check against
             if not any((base / path).exists() for base in (doc.parent, *BASES)) and not _ignored_by_git(path):
                 missing.append(f"{doc.relative_to(REPO)}: `{path}`")
     assert not missing, "docs cite paths that do not exist:\n" + "\n".join(sorted(missing))
