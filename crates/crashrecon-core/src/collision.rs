@@ -154,6 +154,66 @@ impl ImpulseSolution {
     }
 }
 
+/// The contact frame of an impact and the bodies' compliance in it, shared by both impulse
+/// laws: unit normal n, tangent t = ẑ × n, lever arms r_k from each CG to the impulse point,
+/// relative point velocity u = (v₁ + ω₁ ẑ×r₁) − (v₂ + ω₂ ẑ×r₂) with components (u_t, u_n), and
+/// the compliance matrix K in (t, n), Δu = K P (docs/methods.md §1.2).
+struct ContactFrame {
+    n: Vec2,
+    t: Vec2,
+    r1: Vec2,
+    r2: Vec2,
+    u: Vec2,
+    ut: f64,
+    un: f64,
+    ktt: f64,
+    knn: f64,
+    ktn: f64,
+}
+
+/// [`ContactFrame`] of two bodies at `point` with contact normal `normal` (any length), or the
+/// no-impulse solution for degenerate input: non-finite values, negative inverse masses, a
+/// zero normal, or no normal compliance (both bodies fixed, or no way to move the point
+/// along n).
+fn contact_frame(b1: &ImpactBody, b2: &ImpactBody, point: Vec2, normal: Vec2) -> Result<ContactFrame, ImpulseSolution> {
+    let body_ok = |b: &ImpactBody| {
+        b.inv_mass.is_finite()
+            && b.inv_inertia.is_finite()
+            && b.inv_mass >= 0.0
+            && b.inv_inertia >= 0.0
+            && b.cg.is_finite()
+            && b.velocity.is_finite()
+            && b.yaw_rate.is_finite()
+    };
+    let len = normal.norm();
+    if !(body_ok(b1) && body_ok(b2) && point.is_finite() && len.is_finite() && len > 1e-12) {
+        return Err(no_impulse(0.0, degenerate_flags()));
+    }
+    let n = normal * (1.0 / len);
+    let t = n.perp();
+    let (r1, r2) = (point - b1.cg, point - b2.cg);
+    let u = point_velocity(b1, r1) - point_velocity(b2, r2);
+    let (ut, un) = (u.dot(t), u.dot(n));
+    if !(ut.is_finite() && un.is_finite()) {
+        return Err(no_impulse(0.0, degenerate_flags()));
+    }
+    // lever-arm components d_kt = r_k·t, d_kn = r_k·n
+    let (d1t, d1n) = (r1.dot(t), r1.dot(n));
+    let (d2t, d2n) = (r2.dot(t), r2.dot(n));
+    let (i1, i2) = (b1.inv_inertia, b2.inv_inertia);
+    let im = b1.inv_mass + b2.inv_mass;
+    // K_tt = 1/m1 + 1/m2 + d1n²/I1 + d2n²/I2
+    let ktt = im + i1 * d1n * d1n + i2 * d2n * d2n;
+    // K_nn = 1/m1 + 1/m2 + d1t²/I1 + d2t²/I2
+    let knn = im + i1 * d1t * d1t + i2 * d2t * d2t;
+    // K_tn = −(d1t d1n / I1 + d2t d2n / I2)
+    let ktn = -(i1 * d1t * d1n + i2 * d2t * d2n);
+    if !(knn > 0.0 && ktt.is_finite() && knn.is_finite() && ktn.is_finite()) {
+        return Err(no_impulse(un, degenerate_flags()));
+    }
+    Ok(ContactFrame { n, t, r1, r2, u, ut, un, ktt, knn, ktn })
+}
+
 /// Brach's critical impulse ratio μ₀ = (K_nn u_t − (1+ε) K_tn u_n) / ((1+ε) K_tt u_n − K_tn u_t)
 /// for compliance entries K_tt, K_nn, K_tn and relative velocity (u_t, u_n): the ratio P_t/P_n
 /// with u′_n = −ε u_n for which u′_t = u_t + K_tt P_t + K_tn P_n = 0.
@@ -198,37 +258,15 @@ pub fn impulse(b1: &ImpactBody, b2: &ImpactBody, point: Vec2, normal: Vec2, para
 /// assert!(sol.sideswipe());
 /// ```
 pub fn brach_pim(b1: &ImpactBody, b2: &ImpactBody, point: Vec2, normal: Vec2, e: f64, fraction: f64) -> ImpulseSolution {
-    let body_ok = |b: &ImpactBody| {
-        b.inv_mass.is_finite()
-            && b.inv_inertia.is_finite()
-            && b.inv_mass >= 0.0
-            && b.inv_inertia >= 0.0
-            && b.cg.is_finite()
-            && b.velocity.is_finite()
-            && b.yaw_rate.is_finite()
-    };
-    let len = normal.norm();
-    if !(body_ok(b1) && body_ok(b2) && point.is_finite() && len.is_finite() && len > 1e-12 && e.is_finite() && fraction.is_finite()) {
+    if !(e.is_finite() && fraction.is_finite()) {
         return no_impulse(0.0, degenerate_flags());
     }
+    let ContactFrame { n, t, r1, r2, u, ut, un, ktt, knn, ktn } = match contact_frame(b1, b2, point, normal) {
+        Ok(frame) => frame,
+        Err(none) => return none,
+    };
     let e = e.clamp(0.0, 1.0);
     let f = fraction.clamp(0.0, 1.0);
-    // contact frame: unit normal n, tangent t = ẑ × n; lever arms r_k
-    let n = normal * (1.0 / len);
-    let t = n.perp();
-    let (r1, r2) = (point - b1.cg, point - b2.cg);
-    let u = point_velocity(b1, r1) - point_velocity(b2, r2);
-    let (ut, un) = (u.dot(t), u.dot(n));
-    // compliance matrix in (t, n), as in kudlich_slibar
-    let (d1t, d1n, d2t, d2n) = (r1.dot(t), r1.dot(n), r2.dot(t), r2.dot(n));
-    let (i1, i2) = (b1.inv_inertia, b2.inv_inertia);
-    let im = b1.inv_mass + b2.inv_mass;
-    let ktt = im + i1 * d1n * d1n + i2 * d2n * d2n;
-    let knn = im + i1 * d1t * d1t + i2 * d2t * d2t;
-    let ktn = -(i1 * d1t * d1n + i2 * d2t * d2n);
-    if !(knn > 0.0 && ktt.is_finite() && knn.is_finite() && ktn.is_finite() && ut.is_finite() && un.is_finite()) {
-        return no_impulse(un, degenerate_flags());
-    }
     if un >= 0.0 {
         return no_impulse(un, ImpactFlags::default());
     }
@@ -339,63 +377,15 @@ fn solve(
     params: ImpactParams,
     rule: TangentRule,
 ) -> ImpulseSolution {
-    // validate inputs: finite values, non-negative inverse masses, usable normal
-    let body_ok = |b: &ImpactBody| {
-        b.inv_mass.is_finite()
-            && b.inv_inertia.is_finite()
-            && b.inv_mass >= 0.0
-            && b.inv_inertia >= 0.0
-            && b.cg.is_finite()
-            && b.velocity.is_finite()
-            && b.yaw_rate.is_finite()
-    };
-    let len = normal.norm();
-    if !(body_ok(b1)
-        && body_ok(b2)
-        && point.is_finite()
-        && len.is_finite()
-        && len > 1e-12
-        && params.restitution.is_finite()
-        && params.friction.is_finite())
-    {
+    if !(params.restitution.is_finite() && params.friction.is_finite()) {
         return no_impulse(0.0, degenerate_flags());
     }
+    let ContactFrame { n, t, r1, r2, u, ut, un, ktt, knn, ktn } = match contact_frame(b1, b2, point, normal) {
+        Ok(frame) => frame,
+        Err(none) => return none,
+    };
     let e = params.restitution.clamp(0.0, 1.0);
     let mu = params.friction.max(0.0);
-
-    // contact frame: unit normal n, tangent t = ẑ × n
-    let n = normal * (1.0 / len);
-    let t = n.perp();
-
-    // lever arms from each cg to the impulse point
-    let r1 = point - b1.cg;
-    let r2 = point - b2.cg;
-
-    // u = (v1 + ω1 ẑ×r1) − (v2 + ω2 ẑ×r2)
-    let u = point_velocity(b1, r1) - point_velocity(b2, r2);
-    let (ut, un) = (u.dot(t), u.dot(n));
-    if !(ut.is_finite() && un.is_finite()) {
-        return no_impulse(0.0, degenerate_flags());
-    }
-
-    // lever-arm components d_kt = r_k·t, d_kn = r_k·n
-    let (d1t, d1n) = (r1.dot(t), r1.dot(n));
-    let (d2t, d2n) = (r2.dot(t), r2.dot(n));
-    let (i1, i2) = (b1.inv_inertia, b2.inv_inertia);
-    let im = b1.inv_mass + b2.inv_mass;
-
-    // compliance matrix in (t, n), Δu = K P
-    // K_tt = 1/m1 + 1/m2 + d1n²/I1 + d2n²/I2
-    let ktt = im + i1 * d1n * d1n + i2 * d2n * d2n;
-    // K_nn = 1/m1 + 1/m2 + d1t²/I1 + d2t²/I2
-    let knn = im + i1 * d1t * d1t + i2 * d2t * d2t;
-    // K_tn = −(d1t d1n / I1 + d2t d2n / I2)
-    let ktn = -(i1 * d1t * d1n + i2 * d2t * d2n);
-
-    // no normal compliance: both bodies fixed, or no way to move the point along n
-    if !(knn > 0.0 && ktt.is_finite() && knn.is_finite() && ktn.is_finite()) {
-        return no_impulse(un, degenerate_flags());
-    }
 
     // separating or resting contact: no impulse
     if un >= 0.0 {
