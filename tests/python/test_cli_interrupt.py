@@ -1,6 +1,6 @@
-"""Ctrl-C: every long command stops within 1 s of SIGINT with exit code 130, one line on
-stderr, no traceback, and leaves no output folder, no half-written file and no temporary
-sibling — a previous result stays whole, and an interrupted study keeps only its resume file
+"""Ctrl-C: every long command stops within 1 s of SIGINT with exit code 130, one error line
+on stderr (after any progress lines), no traceback, and leaves no output folder, no
+half-written file and no temporary sibling — a previous result stays whole, and an interrupted study keeps only its resume file
 (and resumes from it)."""
 
 from __future__ import annotations
@@ -20,23 +20,36 @@ from case_helpers import EXAMPLES, REPO, requires_core
 pytestmark = [requires_core, pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")]
 
 TBONE = EXAMPLES / "tbone-90deg-auto.yaml"
-#: the signal is sent this long after the command started (imports done, work under way)
+#: the signal is sent this long after the command started (its own imports done, work under way)
 AFTER_S = 1.5
 
-# `ready` is printed once the imports are done; then the command runs as `python -m
-# crashrecon.cli` does (the module a second time as __main__, beside the package's copy)
-LAUNCH = ("import runpy, sys, warnings\nimport crashrecon.cli\n"
+# The command runs as `python -m crashrecon.cli` does (the module a second time as __main__,
+# beside the package's copy). `ready` is printed when the package's entry point hands the
+# arguments to the command line app, inside main's Ctrl-C handling: printed once the imports
+# were done, a signal under load could land while runpy was still executing the module a
+# second time, before any handler existed (an uncaught KeyboardInterrupt, exit -2: a race in
+# the test, not what a user's Ctrl-C meets once a command is running)
+LAUNCH = ("import runpy, sys, warnings\nimport crashrecon.cli as cli\n"
           "warnings.filterwarnings('ignore', message='.*found in sys.modules')\n"
-          "sys.stdout.write('ready\\n'); sys.stdout.flush()\n"
+          "class Ready:\n"
+          "    def __init__(self, app): self.app = app\n"
+          "    def __call__(self, *a, **k):\n"
+          "        sys.stdout.write('ready\\n'); sys.stdout.flush(); return self.app(*a, **k)\n"
+          "cli.app = Ready(cli.app)\n"
           "sys.argv = ['crashrecon', *sys.argv[1:]]\nrunpy.run_module('crashrecon.cli', run_name='__main__')\n")
 
 
 def slow_case(folder: Path) -> Path:
-    """The T-bone example with 1e7 steps: simulate takes far longer than the test waits."""
-    text = TBONE.read_text(encoding="utf-8")
-    assert "  t_max: 12 s" in text
+    """Six cars coasting side by side with contact detection on for 100 s at dt = 10 µs
+    (10^7 steps, several seconds of engine work on an idle machine): simulate takes far longer
+    than the test waits. (The T-bone example with that step came to rest 2.2 s into the run,
+    before the signal under load.)"""
+    vehicles = "".join(f"  - model: generic-compact\n    name: Lane {i}\n"
+                       f"    initial: {{x: 0 m, y: {6 * i} m, heading: 0 deg, speed: 50 km/h}}\n" for i in range(6))
     path = folder / "slow.yaml"
-    path.write_text(text.replace("  t_max: 12 s", "  t_max: 100 s\n  dt: 1e-5 s"), encoding="utf-8")
+    path.write_text(f"schema: crashrecon/1\nname: six cars coasting for 100 s\nvehicles:\n{vehicles}"
+                    "road:\n  mu: 0.8\ncontact:\n  enabled: true\nsimulation:\n  t_max: 100 s\n  dt: 1e-5 s\n",
+                    encoding="utf-8")
     return path
 
 
@@ -89,7 +102,10 @@ def test_every_long_command_stops_within_1_s_of_sigint_and_leaves_nothing_half_w
         assert code == 130, (name, code, stderr)
         assert seconds < 1.0, (name, seconds)
         assert "Traceback" not in stderr, (name, stderr)
-        assert stderr.strip().count("\n") == 0 and stderr.startswith("error: interrupted"), (name, stderr)
+        # progress lines a command printed before the signal (validate's tables) may precede it
+        lines = stderr.strip().splitlines()
+        assert lines[-1].startswith("error: interrupted"), (name, stderr)
+        assert [line for line in lines if line.startswith("error")] == lines[-1:], (name, stderr)
     # the previous simulate result is whole; the others left no folder, only a study's resume file
     assert {p.name: p.read_text() for p in old.iterdir()} == {"result.json": "old\n", "timeseries.csv": "old\n"}
     left = sorted(p.name for p in tmp_path.iterdir())
