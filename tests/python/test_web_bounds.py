@@ -243,15 +243,20 @@ def test_a_simulation_is_cancelled_when_its_client_leaves(tmp_path):
     start_in_thread(server)
     port = server.server_address[1]
     try:
+        def slot_freed() -> None:
+            # a request's worker frees the one slot only once it has seen its client close
+            # (each Client request is a connection of its own): wait for that, or the next
+            # request is the one refused (a race under load)
+            deadline = time.monotonic() + 10
+            while server._slots._value < 1 and time.monotonic() < deadline:
+                time.sleep(0.01)
+
         # first requests import the case and analysis modules: done before the clock starts
         warm = Client("127.0.0.1", port, timeout=30)
         assert warm.get("/api/info")[0] == 200
+        slot_freed()
         assert warm.post("/api/validate", {"case": _slow_case()})[2]["valid"] is True
-        # the warm-up's worker frees the one slot only once it has seen the client close:
-        # wait for that, or the simulation below is the one refused (a race under load)
-        deadline = time.monotonic() + 10
-        while server._slots._value < 1 and time.monotonic() < deadline:
-            time.sleep(0.01)
+        slot_freed()
         sock = socket.create_connection(("127.0.0.1", port), timeout=10)
         sock.sendall(_post_json_raw(port, "/api/simulate", {"case": _slow_case()}))
         time.sleep(1.0)  # parsed, compiled, simulating
