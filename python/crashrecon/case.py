@@ -196,7 +196,9 @@ RawValue = Annotated[
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_default=False, hide_input_in_errors=False)
+    # defer_build: a model's validator is built when first used, from the case down in one
+    # pass, instead of one per class when the module is imported (the import took 0.2 s)
+    model_config = ConfigDict(extra="forbid", validate_default=False, hide_input_in_errors=False, defer_build=True)
 
     @model_validator(mode="wrap")
     @classmethod
@@ -628,7 +630,7 @@ class Initial(_Model):
     x: Coordinate = Field(description="CG position X.")
     y: Coordinate = Field(description="CG position Y.")
     heading: Q("angle", ge=-100 * math.pi, le=100 * math.pi) = Field(
-        description="Heading: body x-axis from world +X, counter-clockwise. Write degrees as a string (\"30 deg\"); a bare number is radians."
+        description="Heading: body x-axis from world +X, counter-clockwise. Write it with its unit (\"30 deg\", \"0.5 rad\"); a case file refuses a bare non-zero number."
     )
     speed: Q("speed", ge=0, le=100) = Field(0.0, description="CG speed.")
     course: Optional[Q("angle", ge=-100 * math.pi, le=100 * math.pi)] = Field(
@@ -1318,7 +1320,8 @@ class Avoidance(_Model):
 class Case(_Model):
     """A collision case (schema `crashrecon/1`). Units: bare numbers are SI (m, kg, s, rad,
     m/s, rad/s, N, kg m^2); strings carry their unit ("50 km/h", "12 ft", "90 deg").
-    Angles: write degrees as strings ("30 deg"); a bare number is radians."""
+    Angles carry their unit ("30 deg", "0.5 rad"): a case file refuses a bare non-zero
+    number for an angle (the normalised case, a dict of SI values, keeps bare radians)."""
 
     model_config = ConfigDict(extra="forbid", populate_by_name=False, validate_default=False)
 
