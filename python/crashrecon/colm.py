@@ -20,8 +20,10 @@ available friction the wheels use —, θ_g the grade along the slide, positive 
 when only the rest evidence is known, from a post-impact simulation: each vehicle alone
 starts at its impact pose with an unknown departure speed, course and yaw rate, which are
 fitted so that it comes to rest at its measured rest pose (study A; PC-Crash's approach
-"rather than empirically-derived spin-out coefficients"). The fit runs a whole CMA-ES
-population per ``engine.batch`` call. A rest heading does not count turns, so each
+"rather than empirically-derived spin-out coefficients"). The fit is least squares first
+(as many residuals as unknowns; a few dozen simulations where it converges), and a global
+CMA-ES search, a whole population per ``engine.batch`` call, only where that misses. A
+rest heading does not count turns, so each
 rotation hypothesis is fitted separately and the combinations of the two vehicles'
 hypotheses are ranked by angular momentum about the impulse point (§3.1's consistency
 check); :func:`impact_seed` turns a hypothesis into impulse-point, plane, ε and μ values
@@ -42,6 +44,7 @@ collinear: ∂v/∂θ grows as 1/sin²(θ₂ − θ₁). A warning is issued bel
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from statistics import NormalDist
@@ -635,6 +638,16 @@ def departure_fits(
             stds.append(0.1)
             psi_target = psi0 + rotation
 
+        def residuals(x: np.ndarray, rotation=rotation, psi_target=psi_target) -> tuple[np.ndarray, np.ndarray]:
+            pose, status = rest_poses(x)
+            cols = [(pose[:, 0] - rx) / position_tolerance, (pose[:, 1] - ry) / position_tolerance]
+            if rotation is not None:
+                cols.append((pose[:, 2] - psi_target) / heading_tolerance)
+            R = np.column_stack(cols)
+            bad = (status > 1) | ~np.all(np.isfinite(R), axis=1)
+            R[bad] = 1e3 / math.sqrt(R.shape[1])  # a failed run counts 1e6, as in the search below
+            return np.sum(R**2, axis=1), R
+
         def objective(x: np.ndarray, rotation=rotation, psi_target=psi_target) -> np.ndarray:
             pose, status = rest_poses(x)
             f = ((pose[:, 0] - rx) ** 2 + (pose[:, 1] - ry) ** 2) / position_tolerance**2
@@ -642,9 +655,19 @@ def departure_fits(
                 f = f + ((pose[:, 2] - psi_target) / heading_tolerance) ** 2
             return np.where((status <= 1) & np.isfinite(f), f, 1e6)
 
-        opt = minimize(objective, np.array(lower), np.array(upper), np.array(start), stds=np.array(stds),
-                       seed=seed + 7919 * m, max_evals=max_evals, restarts=1, target=1e-4, polish="nelder-mead",
-                       polish_evals=150)
+        # first Newton-like: the rest pose is a smooth function of the departure near a
+        # solution, and as many residuals as unknowns; least squares from the seed needs a
+        # few dozen simulations where it converges. Only where it misses does the global
+        # search (CMA-ES, restarts, Nelder-Mead polish) run, and the better result is kept.
+        opt = minimize(objective, np.array(lower), np.array(upper), np.array(start), seed=seed + 7919 * m,
+                       max_evals=1, restarts=0, polish="least-squares", polish_evals=LEAST_SQUARES_EVALS,
+                       global_search=False, residuals=residuals, target=DEPARTURE_TARGET)
+        if opt.f > DEPARTURE_TARGET:
+            searched = minimize(objective, np.array(lower), np.array(upper), np.array(start), stds=np.array(stds),
+                                seed=seed + 7919 * m, max_evals=max_evals, restarts=1, target=DEPARTURE_TARGET,
+                                polish="nelder-mead", polish_evals=150)
+            searched.evaluations += opt.evaluations
+            opt = searched if searched.f <= opt.f else dataclasses.replace(opt, evaluations=searched.evaluations)
         fits.append(_departure_fit(rest_poses, opt, vehicle, (x0, y0, psi0), (rx, ry, rest_heading), rotation,
                                    position_tolerance, heading_tolerance, lower, upper))
     if keep_all:
@@ -662,6 +685,13 @@ class DepartureFits(list):
 
     evaluations: int = 0
 
+
+#: A departure fit is done when its objective (squared rest-pose misses in tolerances) is
+#: at most this: 1 % of the tolerance.
+DEPARTURE_TARGET = 1e-4
+
+#: Simulations the least-squares departure fit may take before the global search is tried.
+LEAST_SQUARES_EVALS = 200
 
 #: Number of rotation hypotheses :func:`departure_fits` knows (least, ∓1, ±1, ∓2, ±2 turns).
 ROTATION_HYPOTHESES = 5

@@ -137,7 +137,11 @@ def minimize(
     ``global_search=False`` skips the CMA-ES runs (polish only). The total number of
     evaluations stays within ``max_evals`` (+ one population) plus ``polish_evals``.
     """
-    import cma
+    # cma (about 1.5 s to import with the scipy.stats it pulls in) only where a CMA-ES run
+    # can happen: a least-squares polish alone needs scipy.optimize
+    cma = None
+    if global_search or polish == "cma":
+        import cma
 
     lower = np.asarray(lower, dtype=float)
     upper = np.asarray(upper, dtype=float)
