@@ -1,6 +1,8 @@
 # The braking-and-steering manoeuvre of examples/single-vehicle-brake-steer.yaml written in
 # US customary units (lb, ft, in, mph, lb ft^2). Both files describe the same physics and
 # compile to the same engine input (checked by tests/python/test_case_examples.py).
+# The evidence is illustrative, not a measurement: the simulation's own rest pose and right
+# front wheel path, rounded as a survey would record them.
 schema: crashrecon/1
 name: Single vehicle, braking and steering (imperial units)
 vehicles:
@@ -39,14 +41,14 @@ evidence:
   rest:
     - label: rest position (illustrative)
       vehicle: Sedan
-      position: [135 ft, 10 ft]
-      heading: 12 deg
+      position: [143.8 ft, 6 ft]
+      heading: 11 deg
       tolerance: {position: 6 ft, heading: 8 deg}
   tire_marks:
     - label: right front skid mark (illustrative)
       vehicle: Sedan
       wheel: fr
-      points: [[60 ft, -2.5 ft], [90 ft, 0 ft], [120 ft, 5 ft]]
+      points: [[60 ft, -2.5 ft], [90 ft, -2 ft], [120 ft, -0.25 ft]]
       tolerance: 2 ft
   speeds:
     - label: EDR pre-crash speed at 0 s (illustrative)

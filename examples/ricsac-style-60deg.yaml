@@ -6,10 +6,17 @@
 # Table 7 (experiment rows, VC-8). Day's frame is read as SAE-like (Y to the right, heading
 # clockwise); it is mirrored here into crashrecon's ISO frame (y left, heading counter-
 # clockwise): y = -Y_Day, heading = -psi_Day. Mirroring the whole scene changes no physics.
-# Test masses and yaw inertias: RICSAC test 6 (Neades 2011, App. D). Restitution and
-# inter-vehicle friction: Scurlock's Virtual CRASH fit of RICSAC 6 (Table 2: 0.09, 0.65).
-# The impulse point is an estimate: the centre of the overlap of the Chevelle's front with
-# the Rabbit's right side at contact.
+# Test masses and yaw inertias: RICSAC test 6 (Neades 2011, App. D).
+#
+# Restitution, inter-vehicle friction, contact plane, impulse point and the post-impact drag
+# and steer of the damaged wheels are not measured: their values here are the fit of
+# `crashrecon reconstruct examples/ricsac-style-60deg.yaml` to all the evidence below (seed
+# 0, from Scurlock's Virtual CRASH values 0.09 / 0.65, the contact plane along the Rabbit's
+# right side and the centre of the overlap as starts), rounded; the simulation as written
+# meets every evidence item within its tolerance (a test checks it). The fitted impulse
+# point lies near the Chevelle's centre line, about 0.75 m outside the Rabbit's undeformed
+# outline: the planar impulse model puts it where the rest poses need it (the RICSAC
+# validation's fit of test 6 also ends at its point bounds, docs/validation/ricsac.md 3a).
 schema: crashrecon/1
 name: RICSAC 6 (60 deg front-to-side)
 description: >-
@@ -27,9 +34,10 @@ vehicles:
       heading: 0 deg
       speed: 21.51 mph         # Day Fig. 11 velocity panel at t = 0
     inputs:
-      # the cars were released before impact (no braking or steering); the drag of the
-      # damaged wheels after the impact is unknown: a constant brake factor, fitted (free)
-      brake: 0.1
+      # the cars were released before impact (no braking or steering); the drag and the
+      # steer of the damaged wheels after the impact are unknown: constants, fitted (free)
+      brake: 0.087
+      steer: -2.3 deg
   - model: ricsac-rabbit-1975
     name: Rabbit
     driven_axle: front
@@ -39,16 +47,17 @@ vehicles:
       heading: -120.2 deg
       speed: 21.4 mph
     inputs:
-      brake: 0.3               # post-impact drag of the damaged wheels, fitted (free)
+      brake: 0.16              # post-impact drag and steer of the damaged wheels, fitted
+      steer: 0.4 deg
 
 impacts:
   - vehicle: Chevelle
     partner: {vehicle: Rabbit}
     time: 0 s
-    point: [2.7 m, -0.45 m]      # estimated overlap centre, Chevelle front right
-    plane_angle: -120.2 deg      # along the Rabbit's right side
-    restitution: 0.09
-    friction: 0.65
+    point: [2.12 m, 0.08 m]      # fitted (start: the overlap centre, [2.7 m, -0.45 m])
+    plane_angle: -125.1 deg      # fitted (start: along the Rabbit's right side, -120.2 deg)
+    restitution: 0.0             # fitted (start 0.09)
+    friction: 0.88               # fitted (start 0.65)
 
 contact:
   enabled: false                 # the vehicles start in contact: only the explicit impulse
@@ -111,3 +120,7 @@ free:
     bounds: [2.0 m, 3.4 m]
   - path: impacts[0].point[1]
     bounds: [-1.2 m, 0.3 m]
+  - path: vehicles[0].inputs.steer.value[0]
+    bounds: [-10 deg, 10 deg]
+  - path: vehicles[1].inputs.steer.value[0]
+    bounds: [-10 deg, 10 deg]

@@ -4,7 +4,10 @@
 #
 # The vehicle is fully specified (no database record). Its values are the exact metric
 # equivalents of examples/imperial-units.yaml (same case in imperial units; a test checks
-# that both compile to the same engine input). The evidence is illustrative.
+# that both compile to the same engine input). The evidence is illustrative, not a
+# measurement: the rest pose and the right front wheel's path are this simulation's own,
+# rounded as a survey in feet would record them, so the case meets its evidence (a test
+# checks that every bundled example does).
 schema: crashrecon/1
 name: Single vehicle, braking and steering
 vehicles:
@@ -43,14 +46,14 @@ evidence:
   rest:
     - label: rest position (illustrative)
       vehicle: Sedan
-      position: [41.148 m, 3.048 m]
-      heading: 12 deg
+      position: [43.83024 m, 1.8288 m]
+      heading: 11 deg
       tolerance: {position: 1.8288 m, heading: 8 deg}
   tire_marks:
     - label: right front skid mark (illustrative)
       vehicle: Sedan
       wheel: fr
-      points: [[18.288 m, -0.762 m], [27.432 m, 0.0 m], [36.576 m, 1.524 m]]
+      points: [[18.288 m, -0.762 m], [27.432 m, -0.6096 m], [36.576 m, -0.0762 m]]
       tolerance: 0.6096 m
   speeds:
     - label: EDR pre-crash speed at 0 s (illustrative)

@@ -80,6 +80,22 @@ def test_tbone_vehicles_collide():
     assert result.impacts and result.impacts[0]["automatic"]
 
 
+@requires_core
+@pytest.mark.parametrize("path", EXAMPLE_FILES, ids=lambda p: p.name)
+def test_example_simulated_as_written_meets_every_item_of_its_own_evidence(path):
+    # a first example shows the tool at its best: the case as written (free parameters at
+    # their values in the file) reproduces each of its evidence items within tolerance
+    from crashrecon import engine
+    from crashrecon.evidence import evaluate_evidence
+
+    case = load_case(path)
+    ev = evaluate_evidence(case, engine.simulate(compile_case(case)))
+    missed = [(i["label"], i["kind"], round(i["normalised_error"], 2)) for i in ev["items"]
+              if i["normalised_error"] is not None and not i["within_tolerance"]]
+    assert not missed
+    assert ev["summary"]["evaluated"] == ev["summary"]["items"] > 0  # nothing skipped
+
+
 EDR_EXAMPLES = sorted((EXAMPLES / "edr").glob("*.yaml"))
 
 
