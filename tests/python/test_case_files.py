@@ -23,6 +23,10 @@ from crashrecon.errors import CaseError
 
 GOOD = EXAMPLES / "single-vehicle-brake-steer.yaml"
 NAME = "name: Single vehicle, braking and steering"
+#: where the example writes its name and its mass (1-based lines: the messages name them)
+NAME_LINE = GOOD.read_text(encoding="utf-8").splitlines().index(NAME) + 1
+MASS_LINE = next(i for i, line in enumerate(GOOD.read_text(encoding="utf-8").splitlines(), 1)
+                 if "mass: 1496.854821 kg" in line)
 
 
 def yaml_with(line: str) -> str:
@@ -52,10 +56,10 @@ def error_of(text: str, fmt: str = "yaml") -> CaseError:
 
 
 @pytest.mark.parametrize(("text", "fmt", "path", "where"), [
-    (yaml_with('name: "a\\ud800b"'), "yaml", "name", "line 9, column 7"),
-    (yaml_with('name: "a\\ude00\\ud83db"'), "yaml", "name", "line 9, column 7"),   # halves swapped
-    (yaml_with('"k\\udfff": 1'), "yaml", "k\\udfff", "line 9, column 1"),
-    (yaml_with(NAME).replace("mass: 1496.854821 kg", 'mass: "1496 \\udc00kg"'), "yaml", "vehicles[0].mass", "line 12"),
+    (yaml_with('name: "a\\ud800b"'), "yaml", "name", f"line {NAME_LINE}, column 7"),
+    (yaml_with('name: "a\\ude00\\ud83db"'), "yaml", "name", f"line {NAME_LINE}, column 7"),   # halves swapped
+    (yaml_with('"k\\udfff": 1'), "yaml", "k\\udfff", f"line {NAME_LINE}, column 1"),
+    (yaml_with(NAME).replace("mass: 1496.854821 kg", 'mass: "1496 \\udc00kg"'), "yaml", "vehicles[0].mass", f"line {MASS_LINE}"),
     (json_with('"x\\ud800"'), "json", "name", "line 3, column 12"),
     (json_with('"\\\\ud800 is fine, \\udc01 is not"'), "json", "name", "line 3, column 28"),
 ])
@@ -192,7 +196,7 @@ def test_every_command_exits_2_on_an_unpaired_surrogate_and_writes_nothing(tmp_p
     args = [command[0], str(case), *(a.format(out=out) for a in command[1:])]
     result = CliRunner().invoke(cli.app, args)
     assert result.exit_code == 2, (result.exit_code, result.output)
-    assert "name: the text contains \\ud800 (at line 9, column 7)" in result.stderr
+    assert f"name: the text contains \\ud800 (at line {NAME_LINE}, column 7)" in result.stderr
     assert "Traceback" not in result.output and "internal error" not in result.stderr
     assert not out.exists()
 
