@@ -109,8 +109,21 @@ def _print_colm(result: Any, names: list[str]) -> None:
                   f"departure {_fmt(d.speed)} ± {_fmt(float(d.sd[0]))} m/s at {math.degrees(d.course):.1f} ± "
                   f"{math.degrees(float(d.sd[1])):.1f} deg, yaw rate {_fmt(d.yaw_rate)} rad/s{rot} "
                   f"(rest missed by {d.position_error:.3f} m)")
+    if result.simulations:
+        out.print(f"ran: {result.simulations} post-impact simulations (each vehicle alone from its impact pose, "
+                  f"fitted to its rest pose per rotation hypothesis, until a combination is consistent with "
+                  f"angular momentum; then both together), {_samples(result)} Monte Carlo samples of the "
+                  "momentum balance")
+    elif prop.samples is not None:
+        out.print(f"ran: {_samples(result)} Monte Carlo samples of the momentum balance (no simulation)")
     for w in result.warnings:
         sys.stderr.write(f"warning: {w}\n")
+
+
+def _samples(result: Any) -> str:
+    prop = result.propagation
+    kept = 0 if prop.samples is None else int(prop.samples.shape[0])
+    return f"{kept + prop.rejected:,} ({prop.rejected:,} rejected as non-physical)"
 
 
 def colm_command(

@@ -44,7 +44,6 @@ collinear: ∂v/∂θ grows as 1/sin²(θ₂ − θ₁). A warning is issued bel
 from __future__ import annotations
 
 import copy
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from statistics import NormalDist
@@ -63,6 +62,7 @@ __all__ = [
     "DepartureFits",
     "DEFAULT_SD",
     "LEVER_ARM_ACCEPT",
+    "LEVER_ARM_CHI2",
     "ROTATION_HYPOTHESES",
     "Propagation",
     "SlideToStop",
@@ -169,11 +169,16 @@ def propagate(
     n_samples: int = 0,
     seed: int = 0,
     valid: Callable[[np.ndarray], bool] | None = None,
+    rows: Callable[[np.ndarray], np.ndarray] | None = None,
+    valid_rows: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> Propagation:
     """Propagate the input covariance through ``func`` (inputs → outputs, both 1-D).
 
     ``valid(x)`` rejects non-physical Monte Carlo draws; outputs that are not finite are
-    rejected too. Deterministic for a given ``seed``.
+    rejected too. Deterministic for a given ``seed``. ``rows`` / ``valid_rows``: the same
+    function and test on all draws at once ((N, inputs) → (N, outputs) / (N,) booleans),
+    used for the Monte Carlo samples when given (20,000 draws in milliseconds instead of
+    half a second of Python calls).
     """
     x0 = np.asarray(values, dtype=float)
     cov = np.asarray(covariance, dtype=float)
@@ -197,17 +202,27 @@ def propagate(
     if n_samples > 0:
         rng = np.random.default_rng(seed)
         draws = rng.multivariate_normal(x0, cov, size=n_samples, method="svd") if np.any(cov) else np.tile(x0, (n_samples, 1))
-        out = []
-        for x in draws:
-            if valid is not None and not valid(x):
-                rejected += 1
-                continue
-            y = np.asarray(func(x), dtype=float)
-            if not np.all(np.isfinite(y)):
-                rejected += 1
-                continue
-            out.append(y)
-        samples = np.array(out).reshape(-1, y0.size)
+        if rows is not None:
+            keep = np.ones(len(draws), dtype=bool)
+            if valid_rows is not None:
+                keep &= valid_rows(draws)
+            with np.errstate(all="ignore"):
+                ys = np.asarray(rows(draws[keep]), dtype=float).reshape(-1, y0.size)
+            finite = np.all(np.isfinite(ys), axis=1)
+            samples = ys[finite]
+            rejected = int(len(draws) - len(samples))
+        else:
+            out = []
+            for x in draws:
+                if valid is not None and not valid(x):
+                    rejected += 1
+                    continue
+                y = np.asarray(func(x), dtype=float)
+                if not np.all(np.isfinite(y)):
+                    rejected += 1
+                    continue
+                out.append(y)
+            samples = np.array(out).reshape(-1, y0.size)
     return Propagation(list(names), x0, y0, jac, np.sqrt(np.clip(var, 0.0, None)), share, samples, rejected, sd)
 
 
@@ -309,6 +324,56 @@ def _speeds_from_vector(names: Sequence[str]) -> Callable[[np.ndarray], np.ndarr
     return func
 
 
+def _speeds_from_rows(names: Sequence[str]) -> Callable[[np.ndarray], np.ndarray]:
+    """:func:`_speeds_from_vector` on many draws at once, (N, inputs) → (N, 4)."""
+    index = {n: i for i, n in enumerate(names)}
+
+    def after(X: np.ndarray, k: int) -> np.ndarray:
+        if f"v{k}_after" in index:
+            return X[:, index[f"v{k}_after"]]
+        grade = X[:, index[f"grade{k}"]]
+        f = X[:, index[f"mu{k}"]] * X[:, index[f"nb{k}"]] * np.cos(grade) + np.sin(grade)
+        d = X[:, index[f"d{k}"]]
+        ok = (d >= 0) & (f > 0)
+        return np.where(ok, np.sqrt(np.where(ok, 2.0 * f * G * d, 0.0)), np.nan)
+
+    def rows(X: np.ndarray) -> np.ndarray:
+        v1p, v2p = after(X, 1), after(X, 2)
+        m1, m2 = X[:, index["m1"]], X[:, index["m2"]]
+        t1, t2 = X[:, index["theta1"]], X[:, index["theta2"]]
+        p1, p2 = X[:, index["phi1"]], X[:, index["phi2"]]
+        px = m1 * v1p * np.cos(p1) + m2 * v2p * np.cos(p2)
+        py = m1 * v1p * np.sin(p1) + m2 * v2p * np.sin(p2)
+        s = np.sin(t2 - t1)
+        s = np.where(s == 0.0, np.nan, s)
+        v1 = (px * np.sin(t2) - py * np.cos(t2)) / (m1 * s)
+        v2 = (py * np.cos(t1) - px * np.sin(t1)) / (m2 * s)
+        return np.column_stack([v1, v2, v1p, v2p])
+
+    return rows
+
+
+def _valid_rows(names: Sequence[str]) -> Callable[[np.ndarray], np.ndarray]:
+    """:func:`_valid_draw` on many draws at once."""
+    index = {n: i for i, n in enumerate(names)}
+    positive = [index[n] for n in names if n[:1] == "m" and n[1:].isdigit()]
+    nonneg = [index[n] for n in names if n.endswith("_after") or (n[:1] == "d" and n[1:].isdigit())]
+    fractions = [index[n] for n in names if n.startswith("nb")]
+    mus = [index[n] for n in names if n.startswith("mu")]
+
+    def valid(X: np.ndarray) -> np.ndarray:
+        ok = np.ones(len(X), dtype=bool)
+        for i in positive + mus:
+            ok &= X[:, i] > 0
+        for i in nonneg:
+            ok &= X[:, i] >= 0
+        for i in fractions:
+            ok &= (X[:, i] > 0) & (X[:, i] <= 1.0)
+        return ok
+
+    return valid
+
+
 def _valid_draw(names: Sequence[str]) -> Callable[[np.ndarray], bool]:
     index = {n: i for i, n in enumerate(names)}
     positive = [index[n] for n in names if n[:1] == "m" and n[1:].isdigit()]
@@ -372,7 +437,9 @@ class ColmResult:
     #: vehicle indices (in the case) of body 1 and body 2
     vehicles: tuple[int, int] = (0, 1)
     #: rotation hypotheses of the post-impact fits: rotations, momentum speeds, lever-arm
-    #: residuals (m) and score; the first is the one used
+    #: residuals (m), score (their sum of magnitudes) and lever_arm_distance (their
+    #: Mahalanobis distance² from zero, :func:`lever_arm_consistency`; None where not
+    #: determined); the first is the one used
     hypotheses: list[dict[str, Any]] = field(default_factory=list)
     #: engine simulations the calculation ran (post-impact fits)
     simulations: int = 0
@@ -411,7 +478,8 @@ def solve_colm(inputs: ColmInputs, *, n_samples: int = 20000, seed: int = 0, con
         if a in index and b in index:
             cov[index[a], index[b]] = cov[index[b], index[a]] = c
     func = _speeds_from_vector(names)
-    prop = propagate(func, names, values, cov, n_samples=n_samples, seed=seed, valid=_valid_draw(names))
+    prop = propagate(func, names, values, cov, n_samples=n_samples, seed=seed, valid=_valid_draw(names),
+                     rows=_speeds_from_rows(names), valid_rows=_valid_rows(names))
     z = NormalDist().inv_cdf(0.5 + confidence / 2.0)
     v1p, v2p = float(prop.nominal[2]), float(prop.nominal[3])
     speeds = []
@@ -559,6 +627,111 @@ def _wrap(a: np.ndarray | float) -> np.ndarray | float:
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
+def _trust_region_step(jac: np.ndarray, r: np.ndarray, radius: float) -> np.ndarray:
+    """argmin |r + J d| subject to |d| ≤ radius: the Gauss–Newton step where it fits, else
+    the Levenberg–Marquardt step (JᵀJ + λI) d = −Jᵀr whose length is the radius (λ by
+    bisection on log λ; Nocedal & Wright §4.3), which turns towards steepest descent as the
+    radius shrinks."""
+    gn = np.linalg.lstsq(jac, -r, rcond=None)[0]
+    if float(np.linalg.norm(gn)) <= radius:
+        return gn
+    a = jac.T @ jac
+    g = jac.T @ r
+    eye = np.eye(len(g))
+
+    def step(lam: float) -> np.ndarray:
+        return np.linalg.solve(a + lam * eye, -g)
+
+    lo_l, hi_l = -12.0, 12.0  # log10 λ
+    scale = max(float(np.max(np.abs(np.diag(a)))), 1e-300)
+    for _ in range(60):
+        mid = 0.5 * (lo_l + hi_l)
+        if float(np.linalg.norm(step(scale * 10.0**mid))) > radius:
+            lo_l = mid
+        else:
+            hi_l = mid
+    d = step(scale * 10.0**hi_l)
+    norm = float(np.linalg.norm(d))
+    return d * (radius / norm) if norm > radius else d
+
+
+@dataclass
+class _Solved:
+    """Result of :func:`rest_pose_least_squares` (and of a departure fit's search)."""
+
+    x: np.ndarray
+    f: float
+    evaluations: int
+
+
+def rest_pose_least_squares(
+    residuals: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    lower: Sequence[float], upper: Sequence[float], start: Sequence[float], *,
+    max_evals: int = 200, ftol: float = 1e-12, rtol: float = 1e-3,
+) -> _Solved:
+    """Bounded trust-region Gauss–Newton on a small residual system (Nocedal & Wright,
+    *Numerical Optimization*, 2nd ed., 2006, §4.1-4.3 and §10.3: the step that minimises
+    the linearised residual within the trust radius, the radius updated from the gain ratio
+    ρ of actual to predicted reduction).
+
+    ``residuals(X)`` maps rows of points (N, n) to (values (N,), residual rows (N, m)), the
+    value being proportional to the squared sum of the row. Coordinates are scaled to the
+    unit box (radius 0.1 to start; quartered below ρ = 0.25, doubled above 0.75 at the
+    boundary); steps are projected onto the box. The trial point is run alone, and only an
+    accepted one gets its forward-difference Jacobian (steps 1e-4 of each range, inward at
+    a bound; n runs in one engine batch). Stops at ``max_evals`` runs, at a value ≤
+    ``ftol``, when an accepted step lowers the value by less than ``rtol`` of itself (a
+    minimum whose residual is not zero), or when the radius collapses (no step descends).
+
+    A hand-made solver, not scipy's ``least_squares``: importing ``scipy.optimize`` alone
+    takes about 0.5 s, half of the ``colm`` command's budget, and these problems (three or
+    six unknowns, as many residuals) need none of its generality. On the Quick-start case's
+    departure fits it needs 35-60 runs where scipy's ``trf`` took 45-85.
+    """
+    lo = np.asarray(lower, dtype=float)
+    span = np.asarray(upper, dtype=float) - lo
+    n = lo.size
+    h = 1e-4
+
+    def value(u: np.ndarray) -> tuple[float, np.ndarray]:
+        f, R = residuals((lo + u * span)[None, :])
+        return float(f[0]), np.asarray(R, dtype=float)[0]
+
+    def jacobian(u: np.ndarray, r: np.ndarray) -> np.ndarray:
+        steps = np.where(u + h <= 1.0, h, -h)
+        _, R = residuals(lo + (u[None, :] + np.diag(steps)) * span)
+        return (np.asarray(R, dtype=float) - r[None, :]).T / steps[None, :]
+
+    u = np.clip((np.asarray(start, dtype=float) - lo) / span, 0.0, 1.0)
+    f, r = value(u)
+    scale = f / max(float(r @ r), 1e-300) if f > 0 else 1.0  # value = scale * |r|^2
+    jac = jacobian(u, r)
+    evals = n + 1
+    radius = 0.1  # trust region in the unit box
+    while evals + 1 <= max_evals and f > ftol and radius > 1e-9:
+        step = _trust_region_step(jac, r, radius)
+        trial = np.clip(u + step, 0.0, 1.0)
+        d = trial - u
+        if not np.any(d):
+            break
+        f_new, r_new = value(trial)
+        evals += 1
+        predicted = scale * (float(r @ r) - float(np.sum((r + jac @ d) ** 2)))
+        rho = (f - f_new) / predicted if predicted > 0 else -1.0
+        if rho < 0.25 or not np.isfinite(f_new):
+            radius = 0.25 * float(np.linalg.norm(d))
+        elif rho > 0.75 and np.linalg.norm(d) >= 0.99 * radius:
+            radius = min(2.0 * radius, 1.0)
+        if np.isfinite(f_new) and f_new < f:
+            converged = f - f_new <= rtol * f  # converged to a residual that is not zero
+            u, f, r = trial, f_new, r_new
+            if converged or evals + n > max_evals:
+                break
+            jac = jacobian(u, r)
+            evals += n
+    return _Solved(lo + u * span, f, evals)
+
+
 def departure_fits(
     spec: Mapping[str, Any],
     vehicle: int,
@@ -594,7 +767,6 @@ def departure_fits(
     deviation) through the inverse Jacobian of the rest pose.
     """
     from . import engine
-    from .reconstruct.optimizer import minimize
 
     base = single_vehicle_spec(spec, vehicle, impact_pose, time_offset=time_offset, distance_offset=distance_offset)
     x0, y0, psi0 = (float(c) for c in impact_pose)
@@ -659,15 +831,16 @@ def departure_fits(
         # solution, and as many residuals as unknowns; least squares from the seed needs a
         # few dozen simulations where it converges. Only where it misses does the global
         # search (CMA-ES, restarts, Nelder-Mead polish) run, and the better result is kept.
-        opt = minimize(objective, np.array(lower), np.array(upper), np.array(start), seed=seed + 7919 * m,
-                       max_evals=1, restarts=0, polish="least-squares", polish_evals=LEAST_SQUARES_EVALS,
-                       global_search=False, residuals=residuals, target=DEPARTURE_TARGET)
+        opt = rest_pose_least_squares(residuals, lower, upper, start, max_evals=LEAST_SQUARES_EVALS)
         if opt.f > DEPARTURE_TARGET:
+            from .reconstruct.optimizer import minimize
+
             searched = minimize(objective, np.array(lower), np.array(upper), np.array(start), stds=np.array(stds),
                                 seed=seed + 7919 * m, max_evals=max_evals, restarts=1, target=DEPARTURE_TARGET,
                                 polish="nelder-mead", polish_evals=150)
-            searched.evaluations += opt.evaluations
-            opt = searched if searched.f <= opt.f else dataclasses.replace(opt, evaluations=searched.evaluations)
+            evaluations = searched.evaluations + opt.evaluations
+            opt = searched if searched.f <= opt.f else opt
+            opt = _Solved(np.asarray(opt.x, dtype=float), float(opt.f), evaluations)
         fits.append(_departure_fit(rest_poses, opt, vehicle, (x0, y0, psi0), (rx, ry, rest_heading), rotation,
                                    position_tolerance, heading_tolerance, lower, upper))
     if keep_all:
@@ -700,6 +873,29 @@ ROTATION_HYPOTHESES = 5
 #: is below this is accepted without fitting further hypotheses, m: about the uncertainty
 #: of an impulse point placed by eye in the crush zone.
 LEVER_ARM_ACCEPT = 0.25
+
+#: ... or whose two lever-arm mismatches lie within this Mahalanobis distance² of zero, with
+#: their first-order covariance from the departure fits (:func:`lever_arm_consistency`):
+#: the 95 % quantile of χ² with 2 degrees of freedom. A rest pose fixes the departure yaw
+#: rate only loosely, so a mismatch of a metre can be within its uncertainty.
+LEVER_ARM_CHI2 = 5.991
+
+
+def _consistent(h: Mapping[str, Any]) -> bool:
+    """A combination of rotation hypotheses consistent with angular momentum (either test)."""
+    d2 = h.get("lever_arm_distance")
+    return h["score"] <= LEVER_ARM_ACCEPT or (d2 is not None and d2 <= LEVER_ARM_CHI2)
+
+
+def _positive(h: Mapping[str, Any]) -> bool:
+    return h["speeds"][0] >= 0 and h["speeds"][1] >= 0
+
+
+def _within(h: Mapping[str, Any]) -> str:
+    d2 = h.get("lever_arm_distance")
+    if d2 is None:
+        return "its uncertainty not determined"
+    return f"{'within' if d2 <= LEVER_ARM_CHI2 else 'beyond'} its 95 % uncertainty (d² = {d2:.2f})"
 
 
 def _departure_fit(rest_poses, opt, vehicle, impact_pose, target, rotation, position_tolerance,
@@ -918,7 +1114,6 @@ def joint_departures(
     tolerances) and ``"evaluations"``, or None when the case has no explicit impact.
     """
     from . import engine
-    from .reconstruct.optimizer import minimize
 
     base = copy.deepcopy(dict(spec))
     base.setdefault("options", {})["record"] = False
@@ -954,9 +1149,7 @@ def joint_departures(
         R[bad] = 1e3
         return np.sum(R**2, axis=1) / R.shape[1], R
 
-    opt = minimize(lambda X: residuals(X)[0], np.array(lower), np.array(upper), np.array(start), seed=seed,
-                   max_evals=1, restarts=0, polish="least-squares", polish_evals=max_evals, global_search=False,
-                   residuals=residuals, target=1e-8)
+    opt = rest_pose_least_squares(residuals, lower, upper, start, max_evals=max_evals)
     x = opt.x
     return {"speed": [float(x[0]), float(x[3])], "course": [float(x[1]), float(x[4])],
             "yaw_rate": [float(x[2]), float(x[5])], "rms": float(math.sqrt(opt.f)), "evaluations": opt.evaluations}
@@ -1060,6 +1253,33 @@ def _impact_configuration(case: Any, spec: Mapping[str, Any], cancel: Any = None
                      "(`impacts:`) or start the vehicles so that they collide")
 
 
+def lever_arm_consistency(lever_arms: Callable[[Sequence[float]], tuple[list[float], Any]], x: Sequence[float],
+                          residual: Sequence[float], fits: Sequence[DepartureFit]) -> float:
+    """Mahalanobis distance² of the two lever-arm mismatches from zero, with their first-order
+    covariance from the departure fits' covariances (central differences of ``lever_arms`` in
+    the six departure values); ∞ where it is not defined (no impulse point, a singular or
+    non-finite covariance)."""
+    r = np.asarray(residual, dtype=float)
+    if not np.all(np.isfinite(r)) or not np.any(r):
+        return math.inf if not np.all(np.isfinite(r)) else 0.0
+    cov = np.zeros((6, 6))
+    for i, f in enumerate(fits):
+        c = np.asarray(f.covariance, dtype=float)
+        n = c.shape[0]  # 3, or 2 without a rest heading (yaw rate held at 0)
+        cov[3 * i:3 * i + n, 3 * i:3 * i + n] = c
+    jac = np.zeros((2, 6))
+    for j in range(6):
+        h = 1e-6 * max(abs(float(x[j])), 1.0)
+        up, dn = list(x), list(x)
+        up[j] += h
+        dn[j] -= h
+        jac[:, j] = (np.asarray(lever_arms(up)[0]) - np.asarray(lever_arms(dn)[0])) / (2.0 * h)
+    s = jac @ cov @ jac.T
+    if not np.all(np.isfinite(s)) or np.linalg.cond(s) > 1e12:
+        return math.inf
+    return float(r @ np.linalg.solve(s, r))
+
+
 def colm_from_case(
     case: Any,
     *,
@@ -1149,17 +1369,23 @@ def colm_from_case(
                 for f2 in lists[1]:
                     hypotheses.append(_hypothesis(f1, f2))
 
-        def _hypothesis(f1: DepartureFit, f2: DepartureFit) -> dict[str, Any]:
-            v1, v2 = momentum_speeds(mass[0], mass[1], approach[0], approach[1], f1.course, f2.course,
-                                     f1.speed, f2.speed)
+        def lever_arms(x: Sequence[float]) -> tuple[list[float], tuple[float, float]]:
+            # x = (speed, course, yaw rate) after the impact, vehicle 1 then vehicle 2
+            v1, v2 = momentum_speeds(mass[0], mass[1], approach[0], approach[1], x[1], x[4], x[0], x[3])
             residual = []
-            for i, (f, v) in enumerate(((f1, v1), (f2, v2))):
+            for i, v in enumerate((v1, v2)):
                 before = (v * math.cos(approach[i]), v * math.sin(approach[i]))
-                after = (f.speed * math.cos(f.course), f.speed * math.sin(f.course))
+                after = (x[3 * i] * math.cos(x[3 * i + 1]), x[3 * i] * math.sin(x[3 * i + 1]))
                 residual.append(angular_momentum_residual(mass[i], inertia[i], poses[i][:2], config.point,
-                                                          before, config.yaw_rates[i], after, f.yaw_rate)
+                                                          before, config.yaw_rates[i], after, x[3 * i + 2])
                                 if config.point is not None else 0.0)
+            return residual, (v1, v2)
+
+        def _hypothesis(f1: DepartureFit, f2: DepartureFit) -> dict[str, Any]:
+            x = [f1.speed, f1.course, f1.yaw_rate, f2.speed, f2.course, f2.yaw_rate]
+            residual, (v1, v2) = lever_arms(x)
             score = sum(abs(r) for r in residual)
+            consistency = lever_arm_consistency(lever_arms, x, residual, (f1, f2))
             seed_values = state = None
             if config.point is not None and config.plane_angle is not None and math.isfinite(v1 + v2):
                 state = (list(mass), list(inertia), [list(p) for p in poses],
@@ -1169,22 +1395,25 @@ def colm_from_case(
                          [f1.yaw_rate, f2.yaw_rate], list(config.point))
                 seed_values = impact_seed(*state, plane_angle=config.plane_angle)
             return {"rotations": [f1.rotation, f2.rotation], "speeds": [v1, v2], "lever_arm_residual": residual,
-                    "score": score if math.isfinite(score) else math.inf, "impact_seed": seed_values,
+                    "score": score if math.isfinite(score) else math.inf,
+                    "lever_arm_distance": consistency if math.isfinite(consistency) else None,
+                    "impact_seed": seed_values,
                     "departures_state": state, "fits": (f1, f2)}
 
         add(0)
         add(1)
         while True:
             combine()
-            good = [h for h in hypotheses if h["speeds"][0] >= 0 and h["speeds"][1] >= 0]
-            if good and min(h["score"] for h in good) <= LEVER_ARM_ACCEPT:
+            if any(_positive(h) and _consistent(h) for h in hypotheses):
                 break
             more = [i for i in (0, 1) if tried[i] < n_rot[i]]
             if not more:
                 break
             for i in more:
                 add(i)
-        hypotheses.sort(key=lambda h: (not (h["speeds"][0] >= 0 and h["speeds"][1] >= 0), h["score"]))
+        # positive speeds first, then the combinations consistent with angular momentum, then
+        # the least mismatch
+        hypotheses.sort(key=lambda h: (not _positive(h), not _consistent(h), h["score"]))
         if joint and config.impact_index is not None:
             # the best hypotheses again, both vehicles in one simulation (contacts after the
             # impulse included); a refined hypothesis that meets the rest poses comes first
@@ -1203,14 +1432,18 @@ def colm_from_case(
                 refined = _hypothesis(*fits)
                 refined["joint_rms"] = jd["rms"]
                 h.update(refined)
-            hypotheses.sort(key=lambda h: (not (h["speeds"][0] >= 0 and h["speeds"][1] >= 0),
-                                           h.get("joint_rms", math.inf) > 1.0, h["score"]))
+            hypotheses.sort(key=lambda h: (not _positive(h), h.get("joint_rms", math.inf) > 1.0, not _consistent(h),
+                                           h["score"]))
         departures = list(hypotheses[0]["fits"])
         if len(hypotheses) > 1:
             warnings.append(
                 f"{len(hypotheses)} combinations of post-impact rotations meet the rest poses; chosen by angular "
-                f"momentum about the impulse point (lever-arm mismatch {hypotheses[0]['score']:.2f} m, next "
-                f"{hypotheses[1]['score']:.2f} m)")
+                f"momentum about the impulse point (lever-arm mismatch {hypotheses[0]['score']:.2f} m, "
+                f"{_within(hypotheses[0])}; next {hypotheses[1]['score']:.2f} m, {_within(hypotheses[1])})")
+        elif hypotheses and not _consistent(hypotheses[0]):
+            warnings.append(
+                f"no combination of post-impact rotations is consistent with angular momentum about the impulse "
+                f"point (least lever-arm mismatch {hypotheses[0]['score']:.2f} m, {_within(hypotheses[0])})")
         for f in departures:
             warnings += f.warnings
         sd_dep = tuple(float(d.sd[1]) for d in departures)

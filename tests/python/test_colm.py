@@ -265,3 +265,109 @@ def test_colm_command_with_flags_and_case(tmp_path, capsys):
         main(["colm", str(path), "--samples", "500"])
     assert exc.value.code in (0, None)
     assert "impact speeds" in capsys.readouterr().out
+
+
+# --------------------------------------------------------------------------------------
+# the post-impact fit's solver, the angular-momentum consistency test, the Monte Carlo rows
+# --------------------------------------------------------------------------------------
+
+
+def _rosenbrock_like_rows(X):
+    """A nonlinear square system with its one root at (1, 2, -0.5): r = (10 (y - x² - 1), 1 - x, z + 0.5)."""
+    X = np.atleast_2d(X)
+    R = np.column_stack([10.0 * (X[:, 1] - X[:, 0] ** 2 - 1.0), 1.0 - X[:, 0], X[:, 2] + 0.5])
+    return np.sum(R**2, axis=1), R
+
+
+def test_trust_region_solver_finds_the_root_of_a_nonlinear_square_system_within_bounds():
+    from crashrecon.colm import rest_pose_least_squares
+
+    lower, upper = [-2.0, -1.0, -3.0], [3.0, 5.0, 3.0]
+    out = rest_pose_least_squares(_rosenbrock_like_rows, lower, upper, [-1.5, 4.0, 2.0], max_evals=400)
+    assert out.x == pytest.approx([1.0, 2.0, -0.5], abs=1e-6)
+    assert out.f < 1e-12 and out.evaluations <= 400
+
+
+def test_trust_region_solver_stays_in_its_box_and_stops_at_its_budget():
+    from crashrecon.colm import rest_pose_least_squares
+
+    calls = []
+
+    def rows(X):
+        calls.append(len(np.atleast_2d(X)))
+        return _rosenbrock_like_rows(X)
+
+    # the root lies outside the box (x = 1 > 0.5): the best point is on the bound
+    out = rest_pose_least_squares(rows, [-2.0, -1.0, -3.0], [0.5, 5.0, 3.0], [-1.5, 4.0, 2.0], max_evals=60)
+    assert out.x[0] <= 0.5 + 1e-12 and out.x[0] == pytest.approx(0.5, abs=1e-3)
+    assert sum(calls) == out.evaluations <= 60
+
+
+def test_the_departure_fit_meets_the_rest_pose_with_few_simulations():
+    # the square system (rest x, y, heading; speed, course, yaw rate) is solved by least
+    # squares from the straight-slide seed: dozens of simulations, not a CMA-ES search's
+    # thousand (the global search runs only where the least squares misses)
+    from crashrecon import engine as eng
+    from crashrecon.case import parse_case
+    from crashrecon.colm import departure_fits
+    from crashrecon.compile import compile_case
+
+    case = parse_case({
+        "schema": "crashrecon/1",
+        "vehicles": [{"model": "generic-compact", "initial": {"x": 0, "y": 0, "heading": 0.4, "speed": 11.0,
+                                                               "course": 0.1, "yaw_rate": 1.2},
+                      "inputs": {"brake": 0.7}}],
+        "road": {"mu": 0.75},
+    })
+    spec = compile_case(case)
+    truth = eng.simulate(spec).rest_poses[0]
+    fit = departure_fits(spec, 0, (0.0, 0.0, 0.4), truth[:2], float(truth[2]), rotations=[0])[0]
+    assert fit.within_tolerance and fit.objective < 1e-8
+    assert fit.evaluations < 200
+
+
+def test_the_true_rotations_of_a_simulated_impact_are_consistent_with_angular_momentum():
+    # COLM from the rest poses of a synthetic single-impact case: the chosen combination of
+    # rotation hypotheses is within the 95 % region of its lever-arm mismatch, and COLM
+    # stopped before fitting every hypothesis
+    from crashrecon.case import parse_case
+    from crashrecon.colm import LEVER_ARM_CHI2, ROTATION_HYPOTHESES, colm_from_case
+    from crashrecon.reconstruct.synthetic import make_case
+
+    r = colm_from_case(parse_case(make_case(4).blind_case), n_samples=500, seed=0)
+    best = r.hypotheses[0]
+    assert best["lever_arm_distance"] is not None and best["lever_arm_distance"] <= LEVER_ARM_CHI2
+    assert len(r.hypotheses) < ROTATION_HYPOTHESES**2
+
+
+def test_lever_arm_consistency_grows_with_the_mismatch_and_shrinks_with_the_fit_uncertainty():
+    from types import SimpleNamespace
+
+    from crashrecon.colm import lever_arm_consistency
+
+    def lever_arms(x):  # a linear stand-in: mismatch = (yaw rate 1, yaw rate 2)
+        return [x[2], x[5]], None
+
+    def fits(sd_yaw):
+        return [SimpleNamespace(covariance=np.diag([0.1, 0.01, sd_yaw**2]))] * 2
+
+    x = [5.0, 0.1, 0.5, 6.0, 1.0, -0.5]
+    d_tight = lever_arm_consistency(lever_arms, x, [0.5, -0.5], fits(0.1))
+    d_loose = lever_arm_consistency(lever_arms, x, [0.5, -0.5], fits(1.0))
+    assert d_tight == pytest.approx(0.5**2 / 0.01 * 2, rel=1e-6)  # (r/σ)² summed
+    assert d_loose == pytest.approx(0.5, rel=1e-6)
+    assert lever_arm_consistency(lever_arms, x, [0.0, 0.0], fits(0.1)) == 0.0
+
+
+def test_monte_carlo_on_all_draws_at_once_gives_the_per_draw_samples():
+    from crashrecon.colm import _speeds_from_rows, _speeds_from_vector, _valid_draw, _valid_rows, propagate
+
+    names = ["m1", "m2", "theta1", "theta2", "phi1", "phi2", "d1", "mu1", "nb1", "grade1", "v2_after"]
+    values = [1500, 1200, 0.0, 1.9, 0.5, 1.2, 12.0, 0.8, 0.9, 0.01, 6.0]
+    cov = np.diag([50, 40, 0.03, 0.03, 0.1, 0.1, 1.0, 0.05, 0.2, 0.01, 2.0]) ** 2  # many draws rejected
+    func = _speeds_from_vector(names)
+    one = propagate(func, names, values, cov, n_samples=5000, seed=3, valid=_valid_draw(names))
+    rows = propagate(func, names, values, cov, n_samples=5000, seed=3, valid=_valid_draw(names),
+                     rows=_speeds_from_rows(names), valid_rows=_valid_rows(names))
+    assert one.rejected == rows.rejected > 0
+    np.testing.assert_allclose(rows.samples, one.samples, rtol=1e-13, atol=0)
