@@ -197,7 +197,9 @@ RawValue = Annotated[
 
 class _Model(BaseModel):
     # defer_build: a model's validator is built when first used, from the case down in one
-    # pass, instead of one per class when the module is imported (the import took 0.2 s)
+    # pass, instead of one per class when the module is imported (0.2 s of import). A
+    # command that validates a case pays it then: `check` measured within the noise
+    # (0.52 -> 0.48 s CPU, 15 interleaved runs each)
     model_config = ConfigDict(extra="forbid", validate_default=False, hide_input_in_errors=False, defer_build=True)
 
     @model_validator(mode="wrap")

@@ -110,10 +110,10 @@ def _print_colm(result: Any, names: list[str]) -> None:
                   f"{math.degrees(float(d.sd[1])):.1f} deg, yaw rate {_fmt(d.yaw_rate)} rad/s{rot} "
                   f"(rest missed by {d.position_error:.3f} m)")
     if result.simulations:
+        joint = "; then both together" if result.impact_index is not None else ""
         out.print(f"ran: {result.simulations} post-impact simulations (each vehicle alone from its impact pose, "
                   f"fitted to its rest pose per rotation hypothesis, until a combination is consistent with "
-                  f"angular momentum; then both together), {_samples(result)} Monte Carlo samples of the "
-                  "momentum balance")
+                  f"angular momentum{joint}), {_samples(result)} Monte Carlo samples of the momentum balance")
     elif prop.samples is not None:
         out.print(f"ran: {_samples(result)} Monte Carlo samples of the momentum balance (no simulation)")
     for w in result.warnings:

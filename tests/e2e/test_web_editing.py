@@ -228,15 +228,16 @@ def page_point(page, x, y):
 
 def test_friction_zones_and_obstacles_are_drawn_on_the_scene_edited_and_removed(context, server, artifacts):
     page = open_page(context, server, "cases/tbone-90deg-auto.yaml")
-    # a friction zone: click its corners, Enter finishes
+    # a friction zone: click its corners, Enter finishes (in open road, well inside the view:
+    # the toolbar covers the top band of the scene)
     page.click("#tools button[data-mode='add-zone']")
-    for x, y in [(-12, 3), (-4, 3), (-4, 7), (-12, 7)]:
+    for x, y in [(-12, -2), (-4, -2), (-4, -6), (-12, -6)]:
         page.mouse.click(*page_point(page, x, y))
     page.keyboard.press("Enter")
     idle(page)
     zone = state(page, "s.raw.road.friction_zones[0]")
     assert zone["mu"] == 0.4 and len(zone["polygon"]) == 4
-    assert [float(c.split()[0]) for c in zone["polygon"][1]] == pytest.approx([-4, 3], abs=0.1)
+    assert [float(c.split()[0]) for c in zone["polygon"][1]] == pytest.approx([-4, -2], abs=0.1)
     assert state(page, "s.result.friction_zones.length") == 1
     # its μ in the Road tab
     mu = page.locator("input[data-path='road.friction_zones[0].mu']")
@@ -246,14 +247,14 @@ def test_friction_zones_and_obstacles_are_drawn_on_the_scene_edited_and_removed(
     assert state(page, "s.raw.road.friction_zones[0].mu") == 0.2
     assert state(page, "s.result.friction_zones[0].mu") == pytest.approx(0.2)
     # drag a corner
-    start = page_point(page, -4, 7)
+    start = page_point(page, -4, -6)
     page.mouse.move(*start)
     page.mouse.down()
     page.mouse.move(start[0] + 40, start[1], steps=5)
     page.mouse.up()
     idle(page)
     corner = [float(c.split()[0]) for c in state(page, "s.raw.road.friction_zones[0].polygon[2]")]
-    assert corner[0] > -3.5 and corner[1] == pytest.approx(7, abs=0.1)
+    assert corner[0] > -3.5 and corner[1] == pytest.approx(-6, abs=0.1)
     # an obstacle: two opposite corners
     page.click("#tools button[data-mode='add-obstacle']")
     page.mouse.click(*page_point(page, 8, -12))

@@ -307,6 +307,9 @@ def test_a_reconstruction_cancelled_during_its_momentum_seed_stops_within_a_seco
 
     _, client, ws = job_server
     raw = yaml.safe_load((ws / "cases" / case_name).read_text())
+    # a time step of 20 µs (100 x finer): COLM's post-impact fits, a fraction of a second at
+    # the case's own step, take seconds, so the cancel lands inside them
+    raw.setdefault("simulation", {})["dt"] = "0.02 ms"
     status, _, data = client.post("/api/reconstruct", {"case": raw, "options": {"max_evals": 20000, "colm": True}})
     assert status == 202, data
     job_id = data["job"]["id"]
