@@ -186,12 +186,11 @@ def test_angular_momentum_residual_hand_example():
 engine = pytest.importorskip("crashrecon._core")
 
 
-def test_departure_fit_recovers_a_simulated_departure():
-    """Simulate one vehicle alone from a pose with a known departure, then fit the
-    departure back from its rest pose: the same speed, course and yaw rate."""
+def _run_out_with_a_known_departure():
+    """One vehicle alone from (0, 0, 0.4 rad) departing at 11 m/s, course 0.1 rad, yaw rate
+    1.2 rad/s, braked: its compiled spec and simulated rest pose."""
     from crashrecon import engine as eng
     from crashrecon.case import parse_case
-    from crashrecon.colm import departure_fits
     from crashrecon.compile import compile_case
 
     case = parse_case({
@@ -202,7 +201,15 @@ def test_departure_fit_recovers_a_simulated_departure():
         "road": {"mu": 0.75},
     })
     spec = compile_case(case)
-    truth = eng.simulate(spec).rest_poses[0]
+    return spec, eng.simulate(spec).rest_poses[0]
+
+
+def test_departure_fit_recovers_a_simulated_departure():
+    """Simulate one vehicle alone from a pose with a known departure, then fit the
+    departure back from its rest pose: the same speed, course and yaw rate."""
+    from crashrecon.colm import departure_fits
+
+    spec, truth = _run_out_with_a_known_departure()
     fits = departure_fits(spec, 0, (0.0, 0.0, 0.4), truth[:2], float(truth[2]), seed=1)
     best = fits[0]
     assert best.within_tolerance
@@ -307,20 +314,9 @@ def test_the_departure_fit_meets_the_rest_pose_with_few_simulations():
     # the square system (rest x, y, heading; speed, course, yaw rate) is solved by least
     # squares from the straight-slide seed: dozens of simulations, not a CMA-ES search's
     # thousand (the global search runs only where the least squares misses)
-    from crashrecon import engine as eng
-    from crashrecon.case import parse_case
     from crashrecon.colm import departure_fits
-    from crashrecon.compile import compile_case
 
-    case = parse_case({
-        "schema": "crashrecon/1",
-        "vehicles": [{"model": "generic-compact", "initial": {"x": 0, "y": 0, "heading": 0.4, "speed": 11.0,
-                                                               "course": 0.1, "yaw_rate": 1.2},
-                      "inputs": {"brake": 0.7}}],
-        "road": {"mu": 0.75},
-    })
-    spec = compile_case(case)
-    truth = eng.simulate(spec).rest_poses[0]
+    spec, truth = _run_out_with_a_known_departure()
     fit = departure_fits(spec, 0, (0.0, 0.0, 0.4), truth[:2], float(truth[2]), rotations=[0])[0]
     assert fit.within_tolerance and fit.objective < 1e-8
     assert fit.evaluations < 200
