@@ -4,8 +4,11 @@
 //! after every step. After first contact the bodies move on under their own dynamics until
 //! maximum engagement — `penetration_time` after first contact (PC-Crash: 45–60 ms), or
 //! earlier when the overlap area stops growing or vanishes — and the impulse is exchanged
-//! there. The impulse point defaults to the overlap centroid (plus `point_offset`), the
-//! contact plane to the overlap geometry (`geometry::convex_overlap`); both overridable.
+//! there. The contact plane is the *struck face*: the edge, of either outline, along whose
+//! outward normal the outlines overlap least at first contact
+//! (`geometry::least_penetration_face`), followed as the bodies move; the impulse point
+//! defaults to the overlap centroid projected onto that face (plus `point_offset`; see
+//! [`contact_frame`] for the rule and its sources); the plane is overridable.
 //! After an impulse the pair is *separating*; if the outlines still overlap after another
 //! `penetration_time` and the overlap centroids approach (u·n < 0), a secondary impulse is
 //! exchanged. When the outlines no longer overlap the pair is apart again, and a new
@@ -52,12 +55,15 @@ pub enum PairPhase {
     Engaging {
         /// Time of first contact, s.
         since: f64,
+        /// The struck face, chosen at first contact (see [`contact_frame`]); `None` only
+        /// for degenerate outlines.
+        face: Option<geometry::Face>,
         /// Overlap area at the previous step, m².
         last_area: f64,
-        /// Overlap centroid at the previous step.
+        /// Impulse point (before `point_offset`) at the previous step.
         last_point: Vec2,
-        /// Plane tangent at the previous step.
-        last_tangent: Vec2,
+        /// Contact-plane normal (from body 2 towards body 1) at the previous step.
+        last_normal: Vec2,
     },
     /// An impulse was exchanged at `since`; outlines may still overlap.
     Separating {
@@ -66,7 +72,32 @@ pub enum PairPhase {
         /// Overlap area at the last impulse (or at the first check after an explicit
         /// impulse), m²; `None` until known.
         area: Option<f64>,
+        /// The struck face of this contact; `None` after an explicit impulse until the
+        /// first check that finds the outlines overlapping chooses one.
+        face: Option<geometry::Face>,
     },
+}
+
+/// Contact plane and impulse point of an overlap against the struck face `face`: the plane
+/// is the face's line at the current poses, its normal the face's outward normal when the
+/// face is body 2's (pointing from body 2 towards body 1) and the reverse when it is body
+/// 1's; the point is the overlap centroid projected onto that line. Returns
+/// (point, normal); `None` when the face is degenerate.
+///
+/// **Impulse point rule.** PC-Crash leaves the point to the user, who places it at maximum
+/// engagement "taking the local stiffness of the bodies into account" (Steffan & Moser, SAE
+/// 960886); Brach, Brach & Pongetti (SAE 2014-01-0469, fitted d₁, φ of 41 IIHS
+/// small-overlap tests) and PIM generally put the impulse centre on the crush surface, in
+/// the middle of the contact. The rigid outlines do not deform, so the crush surface at
+/// maximum engagement is the struck face's line, and the middle of the contact is the
+/// overlap centroid's projection onto it (the centroid itself lies half the penetration
+/// depth inside the struck body).
+pub fn contact_frame(face: geometry::Face, a: &[Vec2], b: &[Vec2], centroid: Vec2) -> Option<(Vec2, Vec2)> {
+    let d = face.direction(a, b)?;
+    // outward normal of a counter-clockwise edge: the edge turned −90° (−ẑ × d)
+    let outward = -d.perp();
+    let normal = if face.of_b { outward } else { -outward };
+    Some((face.project(a, b, centroid)?, normal))
 }
 
 /// A pair of bodies that may collide.
@@ -198,6 +229,24 @@ pub fn exchange_impulse(
     let b1 = collision_body(model, state, Partner::Vehicle(vehicle));
     let b2 = collision_body(model, state, partner);
     let normal = oriented_normal(tangent, &b1, &b2, point);
+    exchange_impulse_along(model, state, vehicle, partner, point, normal, params, automatic)
+}
+
+/// [`exchange_impulse`] with the contact-plane normal given (unit, pointing from body 2
+/// towards body 1) instead of oriented from the tangent by the CG positions.
+#[allow(clippy::too_many_arguments)]
+pub fn exchange_impulse_along(
+    model: &Model,
+    state: &mut State,
+    vehicle: usize,
+    partner: Partner,
+    point: Vec2,
+    normal: Vec2,
+    params: ImpactParams,
+    automatic: bool,
+) -> ImpactRecord {
+    let b1 = collision_body(model, state, Partner::Vehicle(vehicle));
+    let b2 = collision_body(model, state, partner);
     let sol = collision::impulse(&b1, &b2, point, normal, params);
 
     // energy split between the bodies: equal force, springs in series ⇒ E₁/E₂ = k₂/k₁
@@ -339,38 +388,44 @@ pub fn detect(
                         partner: pair.partner,
                     },
                 });
+                // the struck face: least penetration while it is at most one step deep
+                let face = geometry::least_penetration_face(&scratch.a, &scratch.b).map(|f| f.0);
+                let (point, normal) = frame(face, scratch, &ov);
                 pair.phase = PairPhase::Engaging {
                     since: t,
+                    face,
                     last_area: ov.area,
-                    last_point: ov.centroid,
-                    last_tangent: ov.plane_tangent,
+                    last_point: point,
+                    last_normal: normal,
                 };
                 if c.penetration_time < 0.5 * dt {
-                    fire(model, state, pair, ov.centroid, ov.plane_tangent, ov.area, impacts, events);
+                    fire(model, state, pair, point, normal, ov.area, face, impacts, events);
                 }
             }
-            (PairPhase::Engaging { since, last_area, last_point, last_tangent }, ov) => {
+            (PairPhase::Engaging { since, face, last_area, last_point, last_normal }, ov) => {
                 match ov {
                     // maximum engagement: time elapsed, or the overlap stops growing
                     Some(ov) if t - since + 0.5 * dt >= c.penetration_time || ov.area < last_area => {
-                        let (pt, tg) = if ov.area < last_area {
-                            (last_point, last_tangent)
+                        let (pt, n) = if ov.area < last_area {
+                            (last_point, last_normal)
                         } else {
-                            (ov.centroid, ov.plane_tangent)
+                            frame(face, scratch, &ov)
                         };
-                        fire(model, state, pair, pt, tg, ov.area.max(last_area), impacts, events);
+                        fire(model, state, pair, pt, n, ov.area.max(last_area), face, impacts, events);
                     }
                     Some(ov) => {
+                        let (point, normal) = frame(face, scratch, &ov);
                         pair.phase = PairPhase::Engaging {
                             since,
+                            face,
                             last_area: ov.area,
-                            last_point: ov.centroid,
-                            last_tangent: ov.plane_tangent,
+                            last_point: point,
+                            last_normal: normal,
                         };
                     }
                     // contact lost before maximum engagement: exchange at the last overlap
                     None => {
-                        fire(model, state, pair, last_point, last_tangent, last_area, impacts, events);
+                        fire(model, state, pair, last_point, last_normal, last_area, face, impacts, events);
                     }
                 }
             }
@@ -384,12 +439,15 @@ pub fn detect(
                 });
                 pair.phase = PairPhase::Apart;
             }
-            (PairPhase::Separating { since, area }, Some(ov)) => {
+            (PairPhase::Separating { since, area, face }, Some(ov)) => {
+                // after an explicit impulse: the struck face at the first overlapping check
+                let face = face.or_else(|| geometry::least_penetration_face(&scratch.a, &scratch.b).map(|f| f.0));
+                pair.phase = PairPhase::Separating { since, area, face };
                 if !c.enabled || t - since + 0.5 * dt < c.penetration_time {
                     continue;
                 }
                 let baseline = area.unwrap_or(ov.area);
-                pair.phase = PairPhase::Separating { since, area: Some(baseline) };
+                pair.phase = PairPhase::Separating { since, area: Some(baseline), face };
                 // a faster approach, or any approach while the overlap deepens
                 let threshold = if ov.area > baseline * (1.0 + CREEP_OVERLAP_GROWTH) {
                     0.0
@@ -397,15 +455,15 @@ pub fn detect(
                     SECONDARY_APPROACH_SPEED
                 };
                 // secondary impact while still overlapping: only where the bodies approach
+                let (point, normal) = frame(face, scratch, &ov);
                 match c.secondary_point {
                     SecondaryPoint::Centroid => {
-                        let point = ov.centroid + c.point_offset;
-                        if approach_speed(model, state, pair, point, ov.plane_tangent) < -threshold {
-                            fire(model, state, pair, ov.centroid, ov.plane_tangent, ov.area, impacts, events);
+                        if approach_speed(model, state, pair, point + c.point_offset, normal) < -threshold {
+                            fire(model, state, pair, point, normal, ov.area, face, impacts, events);
                         }
                     }
                     SecondaryPoint::FastestApproach => {
-                        secondary_fastest_approach(model, state, pair, scratch, threshold, impacts, events);
+                        secondary_fastest_approach(model, state, pair, scratch, normal, face, threshold, impacts, events);
                     }
                 }
             }
@@ -413,12 +471,34 @@ pub fn detect(
     }
 }
 
-/// Normal relative velocity (u·n, negative while approaching) of a pair at `point`, with
-/// the contact-plane tangent `tangent` (or the fixed one of the contact options).
-fn approach_speed(model: &Model, state: &State, pair: &Pair, point: Vec2, tangent: Vec2) -> f64 {
+/// Impulse point (before `point_offset`) and normal (from body 2 towards body 1) of the
+/// overlap `ov` of the outlines in `scratch`: [`contact_frame`] on the struck face, or,
+/// without a usable face, the overlap centroid and the plane of
+/// [`geometry::convex_overlap`].
+fn frame(face: Option<geometry::Face>, scratch: &ContactScratch, ov: &geometry::OverlapSummary) -> (Vec2, Vec2) {
+    face.and_then(|f| contact_frame(f, &scratch.a, &scratch.b, ov.centroid))
+        .unwrap_or((ov.centroid, ov.plane_tangent.perp()))
+}
+
+/// The contact normal used at `point`: the fixed plane of the contact options (oriented by
+/// the CG positions) when one is set, otherwise `normal`.
+fn effective_normal(model: &Model, state: &State, pair: &Pair, point: Vec2, normal: Vec2) -> Vec2 {
+    match model.contact.plane_tangent {
+        Some(tangent) => {
+            let b1 = collision_body(model, state, Partner::Vehicle(pair.vehicle));
+            let b2 = collision_body(model, state, pair.partner);
+            oriented_normal(tangent, &b1, &b2, point)
+        }
+        None => normal,
+    }
+}
+
+/// Normal relative velocity (u·n, negative while approaching) of a pair at `point` with the
+/// contact normal `normal` (or the fixed plane of the contact options).
+fn approach_speed(model: &Model, state: &State, pair: &Pair, point: Vec2, normal: Vec2) -> f64 {
     let b1 = collision_body(model, state, Partner::Vehicle(pair.vehicle));
     let b2 = collision_body(model, state, pair.partner);
-    let n = oriented_normal(model.contact.plane_tangent.unwrap_or(tangent), &b1, &b2, point);
+    let n = effective_normal(model, state, pair, point, normal);
     relative_velocity(&b1, &b2, point).dot(n)
 }
 
@@ -426,13 +506,16 @@ fn approach_speed(model: &Model, state: &State, pair: &Pair, point: Vec2, tangen
 pub const SECONDARY_PASSES: usize = 4;
 
 /// [`SecondaryPoint::FastestApproach`]: while some point of the overlap (a vertex or the
-/// centroid) approaches faster than `threshold`, exchange an impulse at the fastest one, up
-/// to [`SECONDARY_PASSES`] times. The pair's outlines are in `scratch`.
+/// centroid) approaches faster than `threshold` along `normal`, exchange an impulse at the
+/// fastest one, up to [`SECONDARY_PASSES`] times. The pair's outlines are in `scratch`.
+#[allow(clippy::too_many_arguments)]
 fn secondary_fastest_approach(
     model: &Model,
     state: &mut State,
     pair: &mut Pair,
     scratch: &ContactScratch,
+    normal: Vec2,
+    face: Option<geometry::Face>,
     threshold: f64,
     impacts: &mut Vec<ImpactRecord>,
     events: &mut Vec<Event>,
@@ -447,44 +530,46 @@ fn secondary_fastest_approach(
             .iter()
             .copied()
             .chain(std::iter::once(ov.centroid))
-            .map(|p| (p, approach_speed(model, state, pair, p + offset, ov.plane_tangent)))
+            .map(|p| (p, approach_speed(model, state, pair, p + offset, normal)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         match fastest {
             Some((point, u_n)) if u_n < -threshold && pair.impulses < MAX_IMPULSES_PER_PAIR => {
-                fire(model, state, pair, point, ov.plane_tangent, ov.area, impacts, events);
+                fire(model, state, pair, point, normal, ov.area, face, impacts, events);
             }
             _ => return,
         }
     }
 }
 
-/// Exchange an automatic impulse for `pair` at the overlap `centroid` / `tangent`; `area` is
-/// the overlap area there.
+/// Exchange an automatic impulse for `pair` at `point` (before `point_offset`) with contact
+/// normal `normal` (from body 2 towards body 1); `area` is the overlap area there and
+/// `face` the struck face of this contact.
 #[allow(clippy::too_many_arguments)]
 fn fire(
     model: &Model,
     state: &mut State,
     pair: &mut Pair,
-    centroid: Vec2,
-    tangent: Vec2,
+    point: Vec2,
+    normal: Vec2,
     area: f64,
+    face: Option<geometry::Face>,
     impacts: &mut Vec<ImpactRecord>,
     events: &mut Vec<Event>,
 ) {
     let c = &model.contact;
-    pair.phase = PairPhase::Separating { since: state.time, area: Some(area) };
+    pair.phase = PairPhase::Separating { since: state.time, area: Some(area), face };
     if pair.impulses >= MAX_IMPULSES_PER_PAIR {
         return;
     }
     pair.impulses += 1;
-    let point = centroid + c.point_offset;
-    let tangent = c.plane_tangent.unwrap_or(tangent);
+    let point = point + c.point_offset;
+    let normal = effective_normal(model, state, pair, point, normal);
     let params = ImpactParams {
         restitution: c.restitution,
         friction: c.friction,
         impulse_ratio: c.impulse_ratio,
     };
-    let rec = exchange_impulse(model, state, pair.vehicle, pair.partner, point, tangent, params, true);
+    let rec = exchange_impulse_along(model, state, pair.vehicle, pair.partner, point, normal, params, true);
     push_impact(rec, impacts, events);
     if pair.impulses == MAX_IMPULSES_PER_PAIR {
         events.push(Event {

@@ -417,6 +417,92 @@ pub fn convex_overlap_summary(a: &[Vec2], b: &[Vec2]) -> Option<OverlapSummary> 
 }
 
 /// A fixed-capacity buffer ran full.
+/// One edge of one of two polygons: `of_b` says which polygon, `edge` is the index of its
+/// first vertex (the edge runs from vertex `edge` to vertex `edge + 1`, cyclically).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Face {
+    /// `false`: an edge of polygon `a`; `true`: an edge of polygon `b`.
+    pub of_b: bool,
+    /// Index of the edge's first vertex.
+    pub edge: usize,
+}
+
+impl Face {
+    /// Unit direction of this face in the polygons `a`, `b` (from its first vertex to its
+    /// second); `None` for an index out of range or a zero-length edge.
+    pub fn direction(self, a: &[Vec2], b: &[Vec2]) -> Option<Vec2> {
+        let (p, q) = self.endpoints(a, b)?;
+        let d = q - p;
+        let len = d.norm();
+        (len > 0.0 && len.is_finite()).then(|| d * (1.0 / len))
+    }
+
+    /// First and second vertex of this face in the polygons `a`, `b`.
+    pub fn endpoints(self, a: &[Vec2], b: &[Vec2]) -> Option<(Vec2, Vec2)> {
+        let poly = if self.of_b { b } else { a };
+        let n = poly.len();
+        (self.edge < n && n >= 3).then(|| (poly[self.edge], poly[(self.edge + 1) % n]))
+    }
+
+    /// The point of this face's supporting line nearest to `p`.
+    pub fn project(self, a: &[Vec2], b: &[Vec2], p: Vec2) -> Option<Vec2> {
+        let (q0, _) = self.endpoints(a, b)?;
+        let d = self.direction(a, b)?;
+        Some(q0 + d * (p - q0).dot(d))
+    }
+}
+
+/// The struck face of two overlapping strictly convex, counter-clockwise polygons: the edge
+/// (of either polygon) along whose outward normal the two overlap least, with that overlap
+/// (m) — the separating-axis theorem's axis of least penetration.
+///
+/// For an edge of polygon P with outward unit normal n̂ and a vertex p₀ on it, the overlap of
+/// the other polygon Q along n̂ is p₀·n̂ − min_q q·n̂ (P's extreme along n̂ is that edge).
+/// Taken at first contact, when the penetration is at most one step of travel, this is the
+/// face the other body ran into: the rear of a car struck from behind, the side of a car
+/// struck broadside, the face of a wall. Ties (within 1e-9 m, e.g. the parallel bumpers of
+/// an inline crash) go to the edge of `b`, the other outline. `None` for degenerate input.
+///
+/// ```
+/// use crashrecon_core::geometry::{least_penetration_face, Face, Vec2};
+/// let rect = |x0: f64, y0: f64, x1: f64, y1: f64| {
+///     vec![Vec2::new(x0, y0), Vec2::new(x1, y0), Vec2::new(x1, y1), Vec2::new(x0, y1)]
+/// };
+/// // the front of a (x = 4) 0.05 m into the left side (x = 3.95) of b
+/// let (face, depth) = least_penetration_face(&rect(0.0, -1.0, 4.0, 1.0), &rect(3.95, -3.0, 5.95, 3.0)).unwrap();
+/// assert_eq!(face, Face { of_b: true, edge: 3 });
+/// assert!((depth - 0.05).abs() < 1e-12);
+/// ```
+pub fn least_penetration_face(a: &[Vec2], b: &[Vec2]) -> Option<(Face, f64)> {
+    if a.len() < 3 || b.len() < 3 {
+        return None;
+    }
+    let mut best: Option<(Face, f64)> = None;
+    for (of_b, p, q) in [(true, b, a), (false, a, b)] {
+        let n = p.len();
+        for i in 0..n {
+            let p0 = p[i];
+            let d = p[(i + 1) % n] - p0;
+            let len = d.norm();
+            if !(len > 0.0 && len.is_finite()) {
+                continue;
+            }
+            // outward normal of a counter-clockwise edge: the edge turned −90°
+            let normal = Vec2::new(d.y, -d.x) * (1.0 / len);
+            // overlap along n̂ = p₀·n̂ − min_q q·n̂
+            let reach = p0.dot(normal);
+            let depth = q.iter().map(|&v| reach - v.dot(normal)).fold(f64::NEG_INFINITY, f64::max);
+            if !depth.is_finite() {
+                continue;
+            }
+            if best.is_none_or(|(_, d0)| depth < d0 - 1e-9) {
+                best = Some((Face { of_b, edge: i }, depth));
+            }
+        }
+    }
+    best
+}
+
 #[derive(Debug)]
 struct Overflow;
 
@@ -894,6 +980,31 @@ mod tests {
         let o = convex_overlap(&sq, &sq).unwrap();
         assert!((o.area - 1.0).abs() < 1e-14);
         assert!((o.plane_tangent.norm() - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn least_penetration_face_is_the_face_run_into() {
+        // rear-end: the front of a 3 cm into the rear of b (parallel faces tie: b's rear)
+        let a = rect(0.0, -0.9, 4.5, 0.9);
+        let b = rect(4.47, -0.4, 8.97, 1.4);
+        let (face, depth) = least_penetration_face(&a, &b).unwrap();
+        assert_eq!(face, Face { of_b: true, edge: 3 });
+        assert!((depth - 0.03).abs() < 1e-12);
+        assert!(close(face.direction(&a, &b).unwrap(), v(0.0, -1.0), 1e-15));
+        // small overlap: a's front left quarter 4 cm into a wall face, not the wall's end
+        let wall = rect(4.46, 0.45, 6.0, 20.0);
+        let (face, depth) = least_penetration_face(&a, &wall).unwrap();
+        assert_eq!(face, Face { of_b: true, edge: 3 });
+        assert!((depth - 0.04).abs() < 1e-12);
+        // the same face deep in (0.9 m) is still followed: its line and the projection
+        let deep = rect(3.6, 0.45, 6.0, 20.0);
+        let p = face.project(&a, &deep, v(4.05, 0.675)).unwrap();
+        assert!(close(p, v(3.6, 0.675), 1e-12));
+        // a corner of b into the side of a: a's edge
+        let diamond = transform(&rect(-0.5, -0.5, 0.5, 0.5), std::f64::consts::FRAC_PI_4, v(2.0, 1.6));
+        let (face, _) = least_penetration_face(&a, &diamond).unwrap();
+        assert_eq!(face, Face { of_b: false, edge: 2 });
+        assert!(least_penetration_face(&a, &[v(0.0, 0.0), v(1.0, 0.0)]).is_none());
     }
 
     #[test]

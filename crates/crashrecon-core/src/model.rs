@@ -186,7 +186,7 @@ pub struct ContactOptions {
     pub friction: f64,
     /// Brach's impulse ratio as a fraction of μ₀ (replaces μ when set).
     pub impulse_ratio: Option<f64>,
-    /// Offset added to the overlap centroid, m.
+    /// Offset added to the default impulse point, m.
     pub point_offset: Vec2,
     /// Fixed plane tangent (world) instead of the overlap geometry.
     pub plane_tangent: Option<Vec2>,

@@ -227,7 +227,7 @@ impl<'m> Simulation<'m> {
                 if pair.vehicle == a && pair.partner == b
                     || matches!(b, Partner::Vehicle(j) if pair.vehicle == j && pair.partner == Partner::Vehicle(a))
                 {
-                    pair.phase = PairPhase::Separating { since: t, area: None };
+                    pair.phase = PairPhase::Separating { since: t, area: None, face: None };
                     pair.impulses += 1;
                 }
             }

@@ -564,3 +564,91 @@ fn a_car_grazing_a_wall_slides_along_it_and_never_passes_through() {
         }
     }
 }
+
+/// Angle (degrees, 0…90) between the line of `normal` and the line of `axis`.
+fn line_angle_deg(normal: [f64; 2], axis: [f64; 2]) -> f64 {
+    let (n, a) = (normal[0].hypot(normal[1]), axis[0].hypot(axis[1]));
+    let c = ((normal[0] * axis[0] + normal[1] * axis[1]) / (n * a)).abs().min(1.0);
+    c.acos().to_degrees()
+}
+
+/// First automatic impact of a two-car run with inter-vehicle friction `friction`.
+fn first_automatic_impact(c1: Value, c2: Value, friction: f64) -> (SimResult, crashrecon_core::results::ImpactRecord) {
+    let r = run(json!({"vehicles": [c1, c2],
+                       "contact": {"enabled": true, "penetration_time": 0.05, "restitution": 0.1, "friction": friction},
+                       "options": {"t_max": 60.0}}));
+    let im = r.impacts.first().expect("an automatic impact").clone();
+    assert!(im.automatic);
+    (r, im)
+}
+
+#[test]
+fn inline_rear_end_contact_plane_is_the_rear_face_and_gives_no_lateral_delta_v() {
+    // aligned cars, full and 50 % offset overlap: the struck face is the rear of car 2, so
+    // the plane normal is along X whatever the friction, and the aligned crash stays
+    // symmetric (the overlap diagonal tilted it 24°, with 0.8 m/s of spurious lateral Δv)
+    for (offset, friction) in [(0.0, 0.3), (0.0, 0.45), (0.9, 0.3), (0.9, 0.8)] {
+        let (_, im) = first_automatic_impact(car(-10.0, 0.0, 0.0, 20.0), car(0.0, offset, 0.0, 5.0), friction);
+        let case = format!("offset {offset} m, μ {friction}");
+        assert!(line_angle_deg(im.normal, [1.0, 0.0]) < 1.0, "{case}: normal {:?}", im.normal);
+        if offset == 0.0 {
+            for b in &im.bodies {
+                assert!(b.delta_v[1].abs() < 1e-6 && b.delta_yaw_rate.abs() < 1e-6, "{case}: {b:?}");
+            }
+            assert_eq!(im.kind, ImpactKind::Full, "{case}");
+        }
+        // the impulse point lies on car 2's rear face (x = 0 − 2.4 at the impulse)
+        let rear = im.bodies[1].pose[0] - 2.4;
+        assert!((im.point[0] - rear).abs() < 1e-9, "{case}: point {:?}, rear face {rear}", im.point);
+    }
+}
+
+#[test]
+fn t_bone_and_oblique_contact_planes_are_the_struck_side() {
+    // car 1 into the left side of car 2 (heading +Y) at 90°, 60° and 30°: the plane is car
+    // 2's side (normal ±X) within 1° (the overlap diagonal tilted it about 48° at 90°)
+    for approach_deg in [90.0_f64, 60.0, 30.0] {
+        // car 1's front centre aimed at car 2's left side, 0.5 m ahead of its CG
+        let a = (90.0 - approach_deg).to_radians();
+        let (aim_x, aim_y) = (-0.9, 0.2);
+        let c1 = car(aim_x - 8.1 * a.cos(), aim_y - 8.1 * a.sin(), a, 14.0);
+        let c2 = car(0.0, -0.3, std::f64::consts::FRAC_PI_2, 0.0);
+        let (_, im) = first_automatic_impact(c1, c2, 0.5);
+        let struck_heading = im.bodies[1].pose[2];
+        let side = [struck_heading.cos(), struck_heading.sin()];
+        assert!(
+            (line_angle_deg(im.normal, side) - 90.0).abs() < 1.0,
+            "{approach_deg}°: normal {:?}, struck heading {struck_heading}", im.normal
+        );
+        if approach_deg == 90.0 {
+            assert_eq!(im.bodies[1].pdof_clock, 9);
+        }
+    }
+}
+
+#[test]
+fn small_overlap_wall_contact_plane_is_the_wall_face_and_the_car_yaws_towards_the_struck_side() {
+    // IIHS small-overlap geometry: 18 m/s into a flat rigid wall that covers 20–30 % of the
+    // car's width on its left (driver) side. The plane is the wall face (normal −X) within
+    // 1°, not the overlap diagonal; the car loses much of its forward speed and yaws
+    // counter-clockwise (ISO), nose towards the struck side, as measured (Brach, Brach &
+    // Pongetti, SAE 2014-01-0469: 60–245 °/s); the diagonal rule gave about −50 °/s.
+    for overlap in [0.2_f64, 0.25, 0.3] {
+        let y_edge = 0.9 - overlap * 1.8;
+        let r = run(json!({
+            "vehicles": [car(-3.0, 0.0, 0.0, 18.0)],
+            "obstacles": [{"name": "wall", "polygon": [[0.0, y_edge], [1.0, y_edge], [1.0, 20.0], [0.0, 20.0]]}],
+            "contact": {"enabled": true, "penetration_time": 0.05, "restitution": 0.1, "friction": 0.5},
+            "options": {"t_max": 60.0}
+        }));
+        let im = r.impacts.first().expect("an impact");
+        let b = &im.bodies[0];
+        let case = format!("overlap {overlap}");
+        assert!(line_angle_deg(im.normal, [1.0, 0.0]) < 1.0, "{case}: normal {:?}", im.normal);
+        assert!(im.normal[0] < 0.0, "{case}");
+        eprintln!("{case}: dv {:?} yaw rate after {:.1} deg/s, kind {:?}, mu/mu0 {:?}, impulses {}",
+                  b.delta_v, b.velocity_after[2].to_degrees(), im.kind, im.impulse_ratio_fraction, r.impacts.len());
+        assert!(b.velocity_after[2].to_degrees() > 30.0, "{case}: yaw rate {}", b.velocity_after[2].to_degrees());
+        assert!(-b.delta_v[0] > 0.4 * 18.0, "{case}: Δv_x {}", b.delta_v[0]);
+    }
+}
