@@ -855,8 +855,8 @@ class Contact(_Model):
     friction: Q("dimensionless", ge=0, le=5) = Field(0.5, description="Inter-body mu used for detected impacts (up to 5, see `impacts[].friction`).")
     impulse_ratio: Optional[Q("dimensionless", ge=0, le=1)] = Field(
         None, description="Brach's impulse ratio mu/mu0 used for detected impacts instead of `friction` (see `impacts[].impulse_ratio`).")
-    point_offset: Point = Field((0.0, 0.0), description="Offset [x, y] added to the overlap centroid, world frame.")
-    plane_angle: Optional[Q("angle", ge=-100 * math.pi, le=100 * math.pi)] = Field(None, description="Fixed contact-plane angle (world) instead of the one from the overlap geometry.")
+    point_offset: Point = Field((0.0, 0.0), description="Offset [x, y] added to the default impulse point (the overlap centroid projected onto the struck face), world frame.")
+    plane_angle: Optional[Q("angle", ge=-100 * math.pi, le=100 * math.pi)] = Field(None, description="Fixed contact-plane angle (world) instead of the struck face (the edge of either outline along which they overlap least at first contact).")
     secondary_point: Literal["centroid", "fastest_approach"] = Field(
         "centroid",
         description="Where a secondary impulse acts while the outlines still overlap after an impulse: the overlap centroid "

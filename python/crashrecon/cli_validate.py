@@ -1,5 +1,7 @@
 """``crashrecon validate …``: regenerate the published validation reports.
 
+``crashrecon validate iihs [-o DIR]`` writes ``DIR/iihs.md`` and ``DIR/iihs.json`` (Brach's
+worked sideswipe as a golden test, blind automatic contact on the IIHS barrier tests).
 ``crashrecon validate ricsac [-o DIR] [--quick] [--check FILE]`` runs every RICSAC data file
 through the engine and writes ``DIR/ricsac.md`` and ``DIR/ricsac.json`` (default
 ``docs/validation``). ``--check`` compares the tracked blind-speed errors with a committed
@@ -53,6 +55,18 @@ def _ricsac(outdir: Path, quick: bool, check: Path | None) -> None:
         sys.stdout.write(f"no tracked figure is worse than {check} (tolerance {TOLERANCE_PP} pp)\n")
 
 
+def _iihs(outdir: Path) -> None:
+    from .validation.iihs import run_iihs, write_iihs_report
+
+    report = run_iihs(progress=_say)
+    paths = write_iihs_report(report, outdir)
+    sys.stdout.write("written: " + ", ".join(str(p) for p in paths.values()) + "\n")
+    sys.stdout.write(f"  golden sideswipe: max |error| {report['golden']['max_abs_error_pct']:.2f} %\n")
+    sys.stdout.write(f"  yaw sign right: {report['yaw_sign_right']} of {report['tests_counted']}\n")
+    for key, stat in report["statistics"].items():
+        sys.stdout.write(f"  {key}: mean |error| {stat['mean_abs_error_pct']:.1f} %, max {stat['max_abs_error_pct']:.1f} %\n")
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``validate`` command group to the main ``crashrecon`` app."""
     validate_app = typer.Typer(help="Validation against published staged collisions.", no_args_is_help=True)
@@ -67,5 +81,14 @@ def register(app: typer.Typer) -> None:
         from .cli import _guarded
 
         _guarded(_ricsac)(outdir, quick, check)
+
+    @validate_app.command("iihs")
+    def iihs(
+        outdir: Path = typer.Option(Path("docs/validation"), "-o", "--output", help="Output directory for iihs.md and iihs.json."),
+    ) -> None:
+        """Run the IIHS small-overlap validation (docs/validation/iihs.md): Brach's worked sideswipe and the blind barrier tests."""
+        from .cli import _guarded
+
+        _guarded(_iihs)(outdir)
 
     app.add_typer(validate_app, name="validate")

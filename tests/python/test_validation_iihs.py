@@ -1,0 +1,50 @@
+"""IIHS small-overlap validation (Brach, Brach & Pongetti, SAE 2014-01-0469): the data files
+parse (the golden test of Brach's worked sideswipe is test_brach_worked_example.py), and the blind
+barrier runs turn every car the measured way."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from case_helpers import requires_core
+from crashrecon.validation.brach_worked import load_worked_example
+from crashrecon.validation.iihs import load_barrier_tests
+
+
+def test_barrier_table_has_the_21_transcribed_rows_in_si():
+    tests = load_barrier_tests()
+    assert len(tests) == 21
+    assert sum(t.outlier for t in tests) == 1 and sum(t.sideswipe for t in tests) == 19
+    cf = next(t for t in tests if t.iihs_id == "CF11001")
+    # 58.42 ft/s, 52.70 ft/s, 214 deg/s
+    assert math.isclose(cf.v0, 58.42 * 0.3048) and math.isclose(cf.dvx, 52.70 * 0.3048)
+    assert math.isclose(cf.omega, math.radians(214.0)) and cf.overlap == 0.20
+    assert next(t for t in tests if t.iihs_id == "CF10003").pole_diameter == pytest.approx(0.254)
+
+
+def test_worked_example_impulse_is_mass_times_delta_v():
+    # the transcription's own consistency: m1 ΔV1 = printed impulse (Px, Py), to 0.1 %
+    ex = load_worked_example()
+    m1 = ex["vehicles"]["vehicle1"]["mass"]
+    v0, v1 = ex["initial_velocity_ftps"]["vehicle1"], ex["final_velocity_ftps"]["vehicle1"]
+    p = ex["results"]["impulse_lb_s"]
+    assert math.isclose(m1 * (v1["vx"] - v0["vx"]), p["Px"], rel_tol=1e-3)
+    assert math.isclose(m1 * (v1["vy"] - v0["vy"]), p["Py"], rel_tol=1e-3)
+
+
+@requires_core
+def test_blind_small_overlap_barrier_runs_yaw_the_measured_way(tmp_path):
+    from crashrecon.validation.iihs import run_iihs, write_iihs_report
+
+    rep = run_iihs()
+    assert rep["tests_counted"] == 20
+    wrong = [r["iihs_id"] for r in rep["barrier"] if not r["outlier"] and not r["yaw_sign_right"]]
+    assert not wrong, wrong
+    # every run is an impact with the barrier that takes out forward speed
+    assert all(r["simulated"]["impulses"] >= 1 and r["simulated"]["dvx"] > 0 for r in rep["barrier"])
+    paths = write_iihs_report(rep, tmp_path)
+    assert json.loads(paths["json"].read_text())["statistics"] == json.loads(json.dumps(rep["statistics"]))
+    assert "Golden test" in paths["markdown"].read_text()
