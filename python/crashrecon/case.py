@@ -857,9 +857,16 @@ class Contact(_Model):
         None, description="Brach's impulse ratio mu/mu0 used for detected impacts instead of `friction` (see `impacts[].impulse_ratio`).")
     point_offset: Point = Field((0.0, 0.0), description="Offset [x, y] added to the default impulse point (the overlap centroid projected onto the struck face), world frame.")
     plane_angle: Optional[Q("angle", ge=-100 * math.pi, le=100 * math.pi)] = Field(None, description="Fixed contact-plane angle (world) instead of the struck face (the edge of either outline along which they overlap least at first contact).")
+    sustained: Literal["per_step", "secondary_impulses"] = Field(
+        "per_step",
+        description="How contact that persists after an impulse is resolved: every step by plastic impulses inside the "
+                    "friction cone at up to two points of the struck face, reported per contact (`per_step`), or by a "
+                    "secondary impulse event every penetration time while the bodies approach (`secondary_impulses`, "
+                    "PC-Crash's procedure).")
     secondary_point: Literal["centroid", "fastest_approach"] = Field(
         "centroid",
-        description="Where a secondary impulse acts while the outlines still overlap after an impulse: the overlap centroid "
+        description="With `sustained: secondary_impulses`: where a secondary impulse acts while the outlines still overlap "
+                    "after an impulse: the default impulse point (overlap centroid on the struck face) "
                     "while it approaches (PC-Crash's rule), or the point of the overlap that approaches fastest, again until "
                     "none approaches (a car swinging flat against a wall or another car is stopped at its leading corner).")
 

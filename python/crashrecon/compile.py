@@ -264,6 +264,7 @@ def compile_with_origins(case: Case) -> tuple[dict[str, Any], _Origins]:
             "point_offset": _point(c.point_offset),
             "plane_angle": c.plane_angle,
             "secondary_point": c.secondary_point,
+            "sustained": c.sustained,
         },
         "options": {
             "dt": s.dt,

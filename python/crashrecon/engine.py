@@ -152,6 +152,7 @@ class SimulationResult:
     history: dict[str, np.ndarray]
     geometry: dict[str, Any]
     spec: dict[str, Any] = field(repr=False)
+    contacts: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def rest_poses(self) -> np.ndarray:
@@ -182,6 +183,7 @@ def simulate(
         history=dict(history),
         geometry=json.loads(_core.geometry(text)),
         spec=spec,
+        contacts=doc.get("contacts", []),
     )
 
 

@@ -9,10 +9,15 @@
 //! (`geometry::least_penetration_face`), followed as the bodies move; the impulse point
 //! defaults to the overlap centroid projected onto that face (plus `point_offset`; see
 //! [`contact_frame`] for the rule and its sources); the plane is overridable.
-//! After an impulse the pair is *separating*; if the outlines still overlap after another
-//! `penetration_time` and the overlap centroids approach (u·n < 0), a secondary impulse is
-//! exchanged. When the outlines no longer overlap the pair is apart again, and a new
-//! contact is a new (secondary) impact.
+//! The penetration time counts from the first touch, interpolated inside the step of first
+//! overlap (depth over approach speed), so the impulse time does not depend on the step.
+//! After an impulse the pair is *separating*. Contact that persists while the outlines
+//! overlap is resolved every step by plastic impulses inside the friction cone at up to two
+//! points of the struck face (`sustained: per_step`, the default; reported per contact in
+//! `SimResult::contacts`, not as impulse events), or, with `sustained: secondary_impulses`,
+//! by a secondary impulse event whenever the bodies still approach another
+//! `penetration_time` later (PC-Crash's procedure). When the outlines no longer overlap the
+//! pair is apart again, and a new contact is a new (secondary) impact.
 //!
 //! Explicit impacts place the impulse at a given time, point and contact plane; the pair
 //! is then *separating*, so detection does not exchange a second impulse at once.
@@ -20,8 +25,8 @@
 use crate::collision::{self, ImpactBody as CollisionBody, ImpactParams};
 use crate::geometry::{self, Vec2};
 use crate::model::Model;
-use crate::results::{Event, EventKind, ImpactBody, ImpactKind, ImpactRecord};
-use crate::spec::{Partner, SecondaryPoint};
+use crate::results::{Event, EventKind, ImpactBody, ImpactKind, ImpactRecord, SustainedContact};
+use crate::spec::{Partner, SecondaryPoint, SustainedMode};
 use crate::state::State;
 use crate::step::Workspace;
 
@@ -111,6 +116,10 @@ pub struct Pair {
     pub phase: PairPhase,
     /// Impulses exchanged so far.
     pub impulses: u32,
+    /// Sustained contacts of this pair (with `sustained: per_step`).
+    pub sustained: Vec<SustainedContact>,
+    /// Whether the last entry of `sustained` belongs to the current contact.
+    pub sustaining: bool,
 }
 
 /// All vehicle–vehicle and vehicle–obstacle pairs of a model.
@@ -124,6 +133,8 @@ pub fn pairs(model: &Model) -> Vec<Pair> {
                 partner: Partner::Vehicle(j),
                 phase: PairPhase::Apart,
                 impulses: 0,
+                sustained: Vec::new(),
+                sustaining: false,
             });
         }
         for k in 0..model.obstacles.len() {
@@ -132,6 +143,8 @@ pub fn pairs(model: &Model) -> Vec<Pair> {
                 partner: Partner::Obstacle(k),
                 phase: PairPhase::Apart,
                 impulses: 0,
+                sustained: Vec::new(),
+                sustaining: false,
             });
         }
     }
@@ -389,10 +402,17 @@ pub fn detect(
                     },
                 });
                 // the struck face: least penetration while it is at most one step deep
-                let face = geometry::least_penetration_face(&scratch.a, &scratch.b).map(|f| f.0);
+                let least = geometry::least_penetration_face(&scratch.a, &scratch.b);
+                let face = least.map(|f| f.0);
                 let (point, normal) = frame(face, scratch, &ov);
+                // first touch inside the step: t − depth / approach speed (at most one step back)
+                let approach = -approach_speed(model, state, pair, point, normal);
+                let back = match least {
+                    Some((_, depth)) if approach > 0.0 => (depth / approach).clamp(0.0, dt),
+                    _ => 0.0,
+                };
                 pair.phase = PairPhase::Engaging {
-                    since: t,
+                    since: t - back,
                     face,
                     last_area: ov.area,
                     last_point: point,
@@ -430,6 +450,7 @@ pub fn detect(
                 }
             }
             (PairPhase::Separating { .. }, None) => {
+                pair.sustaining = false;
                 events.push(Event {
                     time: t,
                     kind: EventKind::Separation {
@@ -443,6 +464,10 @@ pub fn detect(
                 // after an explicit impulse: the struck face at the first overlapping check
                 let face = face.or_else(|| geometry::least_penetration_face(&scratch.a, &scratch.b).map(|f| f.0));
                 pair.phase = PairPhase::Separating { since, area, face };
+                if c.enabled && c.sustained == SustainedMode::PerStep {
+                    sustain(model, state, pair, scratch, &ov, face, since);
+                    continue;
+                }
                 if !c.enabled || t - since + 0.5 * dt < c.penetration_time {
                     continue;
                 }
@@ -469,6 +494,127 @@ pub fn detect(
             }
         }
     }
+}
+
+/// Sequential plastic impulses per step while a contact persists after an impulse.
+pub const SUSTAINED_PASSES: usize = 2;
+
+/// [`SustainedMode::PerStep`]: resolve the persisting contact of `pair` for this step. The
+/// manifold is up to two points on the struck face's line: the ends of the overlap polygon
+/// along the face (one point, the projected centroid, when they coincide or there is no
+/// face). Where a point approaches (u·n < 0), a plastic impulse (ε = 0, inter-body μ, or
+/// the impulse-ratio law) stops the approach; [`SUSTAINED_PASSES`] Gauss–Seidel passes over
+/// the points. No event is recorded; the contact's duration, impulse and work accumulate
+/// in `pair.sustained`. `since` is the time of the impulse this contact follows.
+fn sustain(
+    model: &Model,
+    state: &mut State,
+    pair: &mut Pair,
+    scratch: &ContactScratch,
+    ov: &geometry::OverlapSummary,
+    face: Option<geometry::Face>,
+    since: f64,
+) {
+    let c = &model.contact;
+    let (centroid_point, normal) = frame(face, scratch, ov);
+    // manifold: the overlap's extreme points along the face, on the face's line
+    let mut points = [centroid_point; 2];
+    let mut count = 1;
+    if let (Some(f), Some(poly)) = (face, geometry::convex_overlap(&scratch.a, &scratch.b)) {
+        if let Some(d) = f.direction(&scratch.a, &scratch.b) {
+            let key = |p: &Vec2| p.dot(d);
+            let lo = poly.polygon.iter().min_by(|a, b| key(a).total_cmp(&key(b)));
+            let hi = poly.polygon.iter().max_by(|a, b| key(a).total_cmp(&key(b)));
+            if let (Some(&lo), Some(&hi)) = (lo, hi) {
+                if let (Some(pl), Some(ph)) = (f.project(&scratch.a, &scratch.b, lo), f.project(&scratch.a, &scratch.b, hi)) {
+                    if (ph - pl).norm() > 1e-6 {
+                        points = [pl, ph];
+                        count = 2;
+                    }
+                }
+            }
+        }
+    }
+    let params = ImpactParams {
+        restitution: 0.0,
+        friction: c.friction,
+        impulse_ratio: c.impulse_ratio,
+    };
+    let mut acted = false;
+    let (mut impulse, mut normal_work, mut friction_work) = (Vec2::ZERO, 0.0, 0.0);
+    for _ in 0..SUSTAINED_PASSES {
+        for &p in &points[..count] {
+            let point = p + c.point_offset;
+            let n = effective_normal(model, state, pair, point, normal);
+            let b1 = collision_body(model, state, Partner::Vehicle(pair.vehicle));
+            let b2 = collision_body(model, state, pair.partner);
+            let u = relative_velocity(&b1, &b2, point);
+            if u.dot(n) >= 0.0 {
+                continue;
+            }
+            let sol = collision::impulse(&b1, &b2, point, n, params);
+            if sol.kind == ImpactKind::Separating {
+                continue;
+            }
+            apply_to_state(state, pair, &sol);
+            let b1 = collision_body(model, state, Partner::Vehicle(pair.vehicle));
+            let b2 = collision_body(model, state, pair.partner);
+            let u_after = relative_velocity(&b1, &b2, point);
+            let t = n.perp();
+            // work of each component: −P_k (u_k + u′_k) / 2
+            normal_work += -0.5 * sol.impulse.dot(n) * (u.dot(n) + u_after.dot(n));
+            friction_work += -0.5 * sol.impulse.dot(t) * (u.dot(t) + u_after.dot(t));
+            impulse += sol.impulse;
+            acted = true;
+        }
+    }
+    if !acted {
+        return;
+    }
+    let t = state.time;
+    if !pair.sustaining {
+        pair.sustaining = true;
+        pair.sustained.push(SustainedContact {
+            vehicle: pair.vehicle,
+            partner: pair.partner,
+            after_impulse_at: since,
+            start: t,
+            end: t,
+            steps: 0,
+            impulse: [0.0, 0.0],
+            normal_work: 0.0,
+            friction_work: 0.0,
+        });
+    }
+    if let Some(rec) = pair.sustained.last_mut() {
+        rec.end = t;
+        rec.steps += 1;
+        rec.impulse[0] += impulse.x;
+        rec.impulse[1] += impulse.y;
+        rec.normal_work += normal_work;
+        rec.friction_work += friction_work;
+    }
+}
+
+/// Add an impulse solution's velocity changes to the bodies of `pair`.
+fn apply_to_state(state: &mut State, pair: &Pair, sol: &collision::ImpulseSolution) {
+    let v = &mut state.vehicles[pair.vehicle];
+    v.velocity_w += sol.dv1;
+    v.yaw_rate += sol.dw1;
+    v.at_rest = false;
+    if let Partner::Vehicle(j) = pair.partner {
+        let w = &mut state.vehicles[j];
+        w.velocity_w += sol.dv2;
+        w.yaw_rate += sol.dw2;
+        w.at_rest = false;
+    }
+}
+
+/// Every sustained contact of the run, by the time of the impulse it follows.
+pub fn sustained_contacts(pairs: &[Pair]) -> Vec<SustainedContact> {
+    let mut out: Vec<SustainedContact> = pairs.iter().flat_map(|p| p.sustained.iter().cloned()).collect();
+    out.sort_by(|a, b| a.after_impulse_at.total_cmp(&b.after_impulse_at));
+    out
 }
 
 /// Impulse point (before `point_offset`) and normal (from body 2 towards body 1) of the
@@ -558,6 +704,7 @@ fn fire(
 ) {
     let c = &model.contact;
     pair.phase = PairPhase::Separating { since: state.time, area: Some(area), face };
+    pair.sustaining = false;
     if pair.impulses >= MAX_IMPULSES_PER_PAIR {
         return;
     }

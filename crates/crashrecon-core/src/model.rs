@@ -192,6 +192,8 @@ pub struct ContactOptions {
     pub plane_tangent: Option<Vec2>,
     /// Where secondary impulses act.
     pub secondary_point: SecondaryPoint,
+    /// How persisting contact is resolved.
+    pub sustained: crate::spec::SustainedMode,
 }
 
 /// Integration options, validated.
@@ -435,6 +437,7 @@ impl Model {
                 None => None,
             },
             secondary_point: c.secondary_point,
+            sustained: c.sustained,
         };
 
         let mut impacts = Vec::with_capacity(spec.impacts.len());

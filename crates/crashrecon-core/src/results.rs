@@ -116,6 +116,31 @@ pub struct ImpactRecord {
     pub bodies: Vec<ImpactBody>,
 }
 
+/// Contact that persisted after an impulse while the outlines overlapped, resolved every
+/// integration step by plastic impulses inside the friction cone (not impulse events).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct SustainedContact {
+    /// Body 1 (vehicle index).
+    pub vehicle: usize,
+    /// Body 2.
+    pub partner: Partner,
+    /// Time of the impulse this contact follows, s.
+    pub after_impulse_at: f64,
+    /// First step with a contact impulse, s.
+    pub start: f64,
+    /// Last step with a contact impulse, s.
+    pub end: f64,
+    /// Steps with a contact impulse.
+    pub steps: u32,
+    /// Sum of the contact impulses on body 1, world, N·s.
+    pub impulse: [f64; 2],
+    /// Kinetic energy taken out by the normal components, J (≥ 0).
+    pub normal_work: f64,
+    /// Kinetic energy taken out by the tangential (friction) components, J (≥ 0 up to
+    /// round-off).
+    pub friction_work: f64,
+}
+
 /// What happened.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -234,6 +259,9 @@ pub struct SimResult {
     pub vehicles: Vec<VehicleOutcome>,
     /// Impulse exchanges in time order.
     pub impacts: Vec<ImpactRecord>,
+    /// Sustained contacts, by the time of the impulse they follow.
+    #[serde(default)]
+    pub contacts: Vec<SustainedContact>,
     /// Event log sorted by time.
     pub events: Vec<Event>,
     /// Recorded histories (empty when recording is off).

@@ -228,6 +228,7 @@ impl<'m> Simulation<'m> {
                     || matches!(b, Partner::Vehicle(j) if pair.vehicle == j && pair.partner == Partner::Vehicle(a))
                 {
                     pair.phase = PairPhase::Separating { since: t, area: None, face: None };
+                    pair.sustaining = false;
                     pair.impulses += 1;
                 }
             }
@@ -340,6 +341,7 @@ impl<'m> Simulation<'m> {
             steps: self.steps,
             vehicles,
             impacts: self.impacts,
+            contacts: contact::sustained_contacts(&self.pairs),
             events: self.events,
             history: self.history,
         }

@@ -446,9 +446,27 @@ pub struct ContactSpec {
     /// Fixed contact-plane angle (rad, world) instead of the one from the overlap geometry.
     #[serde(default)]
     pub plane_angle: Option<f64>,
-    /// Where a secondary impulse acts while the outlines still overlap after an impulse.
+    /// Where a secondary impulse acts while the outlines still overlap after an impulse
+    /// (with `sustained: secondary_impulses`).
     #[serde(default)]
     pub secondary_point: SecondaryPoint,
+    /// How contact that persists after an impulse is resolved.
+    #[serde(default)]
+    pub sustained: SustainedMode,
+}
+
+/// How contact that persists after an impulse (outlines still overlapping) is resolved.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SustainedMode {
+    /// Every integration step, by plastic (ε = 0) impulses inside the friction cone at up to
+    /// two points of the struck face (the ends of the overlap along it), where the bodies
+    /// approach; reported per contact (`SimResult::contacts`), not as impulse events.
+    #[default]
+    PerStep,
+    /// Secondary impulse events, one every penetration time while the bodies approach
+    /// (PC-Crash's procedure; see [`SecondaryPoint`]).
+    SecondaryImpulses,
 }
 
 /// Where a secondary impulse acts while two outlines still overlap after an impulse.
@@ -582,6 +600,7 @@ impl Default for ContactSpec {
             point_offset: [0.0, 0.0],
             plane_angle: None,
             secondary_point: SecondaryPoint::default(),
+            sustained: SustainedMode::default(),
         }
     }
 }

@@ -652,3 +652,76 @@ fn small_overlap_wall_contact_plane_is_the_wall_face_and_the_car_yaws_towards_th
         assert!(-b.delta_v[0] > 0.4 * 18.0, "{case}: Δv_x {}", b.delta_v[0]);
     }
 }
+
+/// Rest poses and first-impact Δv of `scenario` at time steps 2, 1 and 0.5 ms.
+fn at_three_steps(scenario: &Value) -> Vec<(Vec<[f64; 3]>, Vec<f64>, usize, usize)> {
+    [0.002, 0.001, 0.0005]
+        .iter()
+        .map(|dt| {
+            let mut s = scenario.clone();
+            for v in s["vehicles"].as_array_mut().unwrap() {
+                v["inputs"] = json!({"brake": [{"at": [0.0, 0.8], "value": [0.0, 0.9]}]});
+            }
+            s["options"]["dt"] = json!(dt);
+            s["options"]["record"] = json!(false);
+            let r = run(s);
+            assert_eq!(r.status, Status::AtRest, "dt {dt}: {:?} {:?}", r.vehicles, r.contacts);
+            let dv = r.impacts[0].bodies.iter().map(|b| b.delta_v_magnitude).collect();
+            (r.vehicles.iter().map(|v| v.rest_pose).collect(), dv, r.impacts.len(), r.contacts.len())
+        })
+        .collect()
+}
+
+#[test]
+fn sustained_contact_results_converge_when_the_step_is_halved() {
+    // T-bone (automatic contact) and a car scraping along a wall at 20°: with contact
+    // resolved every step, rest poses move < 2 cm and Δv < 1 % from dt = 2 ms to 1 and 0.5 ms
+    let tbone = json!({"vehicles": [car(-8.0, 0.0, 0.0, 14.0), car(0.0, -0.3, std::f64::consts::FRAC_PI_2, 4.0)],
+                       "contact": {"enabled": true, "penetration_time": 0.05}, "options": {"t_max": 60.0}});
+    let scrape = json!({"vehicles": [car(0.0, 0.0, 20f64.to_radians(), 15.0)],
+                        "obstacles": [{"name": "wall", "polygon": [[-50.0, 1.5], [2000.0, 1.5], [2000.0, 3.0], [-50.0, 3.0]]}],
+                        "contact": {"enabled": true, "penetration_time": 0.05, "restitution": 0.1, "friction": 0.5},
+                        "options": {"t_max": 60.0}});
+    for (name, s) in [("tbone", tbone), ("scrape", scrape)] {
+        let runs = at_three_steps(&s);
+        let (ref_pose, ref_dv, _, _) = &runs[0];
+        for (k, (pose, dv, n_imp, n_con)) in runs.iter().enumerate() {
+            let moved = pose.iter().zip(ref_pose).map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1])).fold(0.0, f64::max);
+            let dv_rel = dv.iter().zip(ref_dv).map(|(a, b)| ((a - b) / b).abs()).fold(0.0, f64::max);
+            let case = format!("{name}, run {k}: rest moved {moved:.4} m, Δv {:.3} %, {n_imp} impulses, {n_con} contacts", 100.0 * dv_rel);
+            assert!(moved < 0.02 && dv_rel < 0.01, "{case}");
+            // persisting contact is not a train of impulse events
+            assert!(*n_imp <= 2 && *n_con >= 1, "{case}");
+        }
+    }
+}
+
+#[test]
+fn sustained_contact_takes_energy_out_and_never_lets_the_car_sink_into_the_wall() {
+    // the wall scrape of the convergence test at 5–45°, μ 0.3 and 0.8: the per-step
+    // contact does negative work only, its impulse is the car's momentum change outside the
+    // impulse events and tires, and the car never goes deeper than at the first impulse
+    for angle_deg in [5.0_f64, 20.0, 45.0] {
+        for friction in [0.3, 0.8] {
+            let r = run(json!({
+                "vehicles": [car(0.0, 0.0, angle_deg.to_radians(), 15.0)],
+                "obstacles": [{"name": "wall", "polygon": [[-50.0, 1.5], [2000.0, 1.5], [2000.0, 3.0], [-50.0, 3.0]]}],
+                "contact": {"enabled": true, "penetration_time": 0.05, "restitution": 0.1, "friction": friction},
+                "options": {"t_max": 300.0, "record_interval": 0.0}
+            }));
+            let case = format!("{angle_deg}°, μ {friction}");
+            assert_eq!(r.status, Status::AtRest, "{case}");
+            assert!(r.impacts.len() <= 2, "{case}: {} impulse events", r.impacts.len());
+            for c in &r.contacts {
+                assert!(c.normal_work >= -1e-9 && c.friction_work >= -1e-6, "{case}: {c:?}");
+                assert!(c.end >= c.start && c.steps >= 1, "{case}: {c:?}");
+                // the wall pushes the car away from it (−Y) and, with friction, backwards
+                assert!(c.impulse[1] <= 1e-9, "{case}: {c:?}");
+            }
+            let first = r.impacts[0].time;
+            let at_first = deepest_intrusion_beyond(&r, 1.5, 0.0..=first);
+            let later = deepest_intrusion_beyond(&r, 1.5, first + 0.002..=f64::INFINITY);
+            assert!(later <= at_first + 0.01, "{case}: {at_first:.3} m at the first impulse, {later:.3} m later");
+        }
+    }
+}
