@@ -275,7 +275,7 @@ pub fn brach_pim(b1: &ImpactBody, b2: &ImpactBody, point: Vec2, normal: Vec2, e:
     let mut mu = if mu0.is_finite() { f * mu0 } else { 0.0 };
     // P_n = −(1+ε) u_n / (K_nn + μ K_tn)
     let mut den = knn + mu * ktn;
-    if !(den > 0.0) {
+    if den.is_nan() || den <= 0.0 {
         flags.frictionless_fallback = true;
         mu = 0.0;
         den = knn;

@@ -653,8 +653,11 @@ fn small_overlap_wall_contact_plane_is_the_wall_face_and_the_car_yaws_towards_th
     }
 }
 
-/// Rest poses and first-impact Δv of `scenario` at time steps 2, 1 and 0.5 ms.
-fn at_three_steps(scenario: &Value) -> Vec<(Vec<[f64; 3]>, Vec<f64>, usize, usize)> {
+/// Rest poses, first-impact Δv per body, impulse events and sustained contacts of one run.
+type StepRun = (Vec<[f64; 3]>, Vec<f64>, usize, usize);
+
+/// [`StepRun`] of `scenario` at time steps 2, 1 and 0.5 ms.
+fn at_three_steps(scenario: &Value) -> Vec<StepRun> {
     [0.002, 0.001, 0.0005]
         .iter()
         .map(|dt| {
