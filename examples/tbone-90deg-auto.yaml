@@ -5,10 +5,10 @@
 # The evidence below is illustrative (what a scene survey would provide), not a
 # measurement of a real collision: the rest poses are this simulation's own, rounded, so the
 # case meets its evidence (a test checks that every bundled example does); the tolerances
-# are set wide, as for marks placed by eye. The undeformed outlines overlap by about 0.8 m
-# at rest: the automatic contact lets the outlines penetrate in place of crush (about 0.7 m
-# when the impulse is exchanged, 50 ms after first touch), the cars stay engaged, and the
-# follow-on contact is a train of small impulses (14 after the first, each under 0.6 m/s).
+# are set wide, as for marks placed by eye. The automatic contact lets the undeformed outlines
+# penetrate in place of crush (0.69 m when the impulse is exchanged, 50 ms after first touch);
+# the cars stay engaged for 0.78 s after it, a sustained contact resolved every step (one
+# contact record: its duration, impulse and work), and they come to rest 5 cm apart.
 schema: crashrecon/1
 name: T-bone, 90 deg, automatic contact
 description: >-
@@ -49,13 +49,13 @@ evidence:
   rest:
     - label: Eastbound rest (illustrative)
       vehicle: Eastbound
-      position: [2.6 m, 2.1 m]
-      heading: 105 deg
+      position: [1.9 m, 2.0 m]
+      heading: 60 deg
       tolerance: {position: 3 m, heading: 20 deg}
     - label: Northbound rest (illustrative)
       vehicle: Northbound
-      position: [5.5 m, 2.1 m]
-      heading: 26 deg
+      position: [5.2 m, 2.0 m]
+      heading: 36 deg
       tolerance: {position: 3 m, heading: 20 deg}
 
 free:

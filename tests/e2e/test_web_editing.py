@@ -40,6 +40,10 @@ simulation: {dt: 0.002 s, t_max: 4 s}
 def ws(tmp_path_factory):
     root = make_workspace(tmp_path_factory.mktemp("e2e-edit"))
     (root / "cases" / "broken.yaml").write_text(BROKEN)
+    # the T-bone with PC-Crash's procedure for sustained contact: secondary impulses
+    tbone = yaml.safe_load((root / "cases" / "tbone-90deg-auto.yaml").read_text())
+    tbone["contact"]["sustained"] = "secondary_impulses"
+    (root / "cases" / "tbone-secondary.yaml").write_text(yaml.safe_dump(tbone, sort_keys=False))
     return root
 
 
@@ -493,8 +497,24 @@ def test_steer_and_brake_points_are_placed_on_a_path_with_the_tools(context, ser
     page.close()
 
 
-def test_follow_on_contact_impulses_are_grouped_under_their_primary_impact(context, server, artifacts):
+def test_sustained_contact_is_one_row_with_its_duration_and_work(context, server, artifacts):
     page = open_page(context, server, "cases/tbone-90deg-auto.yaml")
+    impacts = state(page, "s.result.impacts.length")
+    contacts = state(page, "s.result.contacts")
+    assert impacts == 1 and len(contacts) == 1  # the impulse, then contact resolved every step
+    c = contacts[0]
+    rows = page.locator("#table-contacts tr")
+    assert rows.count() == 2
+    text = rows.nth(1).inner_text()
+    assert "Eastbound – Northbound" in text and f"{c['duration']:.3f}" in text
+    assert f"{c['normal_work'] / 1000:.1f}" in text and f"{c['friction_work'] / 1000:.1f}" in text
+    shot(page, artifacts, "10-sustained-contact")
+    assert page.errors == []
+    page.close()
+
+
+def test_follow_on_contact_impulses_are_grouped_under_their_primary_impact(context, server, artifacts):
+    page = open_page(context, server, "cases/tbone-secondary.yaml")
     impacts = state(page, "s.result.impacts.map(i => [i.time, Math.max(...i.bodies.map(b => b.delta_v_magnitude))])")
     assert len(impacts) > 5 and impacts[0][1] > 5  # one real impact, then sustained contact
     visible = page.locator("#table-impacts tr:visible")
@@ -507,7 +527,7 @@ def test_follow_on_contact_impulses_are_grouped_under_their_primary_impact(conte
     summary.click()
     assert page.locator("#table-impacts tr.follow-on:visible").count() == 2 * n
     assert page.locator("#table-impacts tr.follow-on:visible").first.inner_text().startswith("↳ 1")
-    shot(page, artifacts, "10-impacts-grouped")
+    shot(page, artifacts, "10-impacts-grouped-secondary-impulses")
     # the rule: same bodies, within 0.5 s of the one before, below 25 % of the primary's Δv and 1 m/s
     groups = page.evaluate("""async () => {
         const { groupImpacts } = await import('/static/scene.js');

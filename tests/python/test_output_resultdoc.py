@@ -8,6 +8,8 @@ import re
 import sys
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).parent))
 
 from test_output_fixtures import make_evidence, make_result  # noqa: E402
@@ -18,7 +20,7 @@ from crashrecon.output.resultdoc import case_name, spec_sha256, write_result_jso
 DOC = Path(__file__).resolve().parents[2] / "docs" / "result-json.md"
 
 TOP_KEYS = {"schema", "engine", "provenance", "case", "spec_sha256", "status", "end_time", "steps", "dt",
-            "recorded_samples", "vehicles", "impacts", "events", "evidence"}
+            "recorded_samples", "vehicles", "impacts", "contacts", "events", "evidence"}
 VEHICLE_KEYS = {"index", "name", "rest_pose", "rest_heading_deg", "rest_heading_deg_wrapped",
                 "rotation_deg", "at_rest", "rest_time", "path_length", "final_velocity",
                 "final_speed"}
@@ -27,6 +29,8 @@ IMPACT_KEYS = {"index", "time", "vehicle", "vehicle_name", "partner", "partner_n
                "normal_velocity_before", "normal_velocity_after", "energy_dissipated",
                "critical_impulse_ratio", "impulse_ratio", "impulse_ratio_fraction", "sideswipe", "flags",
                "bodies"}
+CONTACT_KEYS = {"index", "vehicle", "vehicle_name", "partner", "partner_name", "after_impulse_at", "start", "end",
+                "duration", "steps", "impulse", "impulse_magnitude", "normal_work", "friction_work"}
 BODY_KEYS = {"vehicle", "name", "pose", "heading_deg", "velocity_before", "velocity_after",
              "speed_before", "speed_after", "delta_v", "delta_v_magnitude", "delta_v_kmh",
              "delta_yaw_rate", "pdof_deg", "pdof_clock", "deformation_energy", "ees", "ees_kmh"}
@@ -57,7 +61,7 @@ def test_result_json_has_the_documented_keys(tmp_path):
 
 def test_every_documented_key_is_in_the_docs():
     text = DOC.read_text(encoding="utf-8")
-    for key in TOP_KEYS | VEHICLE_KEYS | IMPACT_KEYS | BODY_KEYS:
+    for key in TOP_KEYS | VEHICLE_KEYS | IMPACT_KEYS | BODY_KEYS | CONTACT_KEYS:
         assert f"`{key}`" in text, key
 
 
@@ -119,3 +123,22 @@ def test_case_name_from_dicts_and_models():
     assert case_name({"meta": {"title": "T-bone"}}) == "T-bone"
     assert case_name(Model("pydantic case")) == "pydantic case"
     assert case_name(None) == "crashrecon case"
+
+
+def test_a_sustained_contact_is_written_with_its_duration_impulse_and_work(tmp_path):
+    pytest.importorskip("crashrecon._core")
+    from crashrecon.case import load_case
+    from crashrecon.compile import compile_case
+    from crashrecon.engine import simulate
+
+    case = load_case(Path(__file__).resolve().parents[2] / "examples" / "tbone-90deg-auto.yaml")
+    spec = compile_case(case)
+    result = simulate(spec)
+    doc = build_result_document(case, spec, result)
+    assert len(doc["contacts"]) == len(result.contacts) == 1
+    entry, rec = doc["contacts"][0], result.contacts[0]
+    assert set(entry) == CONTACT_KEYS
+    assert entry["vehicle_name"] == "Eastbound" and entry["partner_name"] == "Northbound"
+    assert entry["duration"] == rec["end"] - rec["start"] > 0
+    assert entry["impulse_magnitude"] == math.hypot(*rec["impulse"]) > 0
+    assert entry["normal_work"] == rec["normal_work"] >= 0 and entry["friction_work"] == rec["friction_work"] >= 0

@@ -728,3 +728,54 @@ fn sustained_contact_takes_energy_out_and_never_lets_the_car_sink_into_the_wall(
         }
     }
 }
+
+#[test]
+fn a_block_pressed_against_a_wall_by_a_cross_slope_loses_speed_mu_g_sin_alpha_per_second() {
+    // A car on a (nearly) frictionless road sloping towards a wall (face y = 1.5 m) at
+    // angle α slides along the wall at 15 m/s: gravity presses it against the wall with
+    // m g sin α, so wall friction μ takes μ g sin α of its speed per second (closed form:
+    // v(t) = v₀ − μ g sin α t while it slides). The contact is resolved every step; its
+    // summed impulse must equal the car's momentum change less the weight's share, its
+    // friction work μ m g sin α times the distance slid, and the car must not sink in.
+    let g = crashrecon_core::G;
+    for alpha in [0.05_f64, 0.1] {
+        for friction in [0.3, 0.8] {
+            let mut c = car(0.0, 1.5 - 0.9 - 0.0005, 0.0, 15.0);
+            c["rolling_resistance"] = json!(0.0);
+            let r = run(json!({
+                "vehicles": [c],
+                "road": {"mu": 0.01, "grade": {"angle": alpha, "downhill_direction": std::f64::consts::FRAC_PI_2}},
+                "obstacles": [{"name": "wall", "polygon": [[-50.0, 1.5], [2000.0, 1.5], [2000.0, 3.0], [-50.0, 3.0]]}],
+                "contact": {"enabled": true, "penetration_time": 0.05, "restitution": 0.0, "friction": friction},
+                "options": {"t_max": 3.0, "record_interval": 0.0}
+            }));
+            let case = format!("α {alpha}, μ {friction}");
+            assert_eq!(r.impacts.len(), 1, "{case}");
+            assert_eq!(r.contacts.len(), 1, "{case}");
+            let con = &r.contacts[0];
+            let h = &r.history.vehicles[0];
+            let t = &r.history.time;
+            let at = |time: f64| t.iter().position(|&s| s >= time - 1e-9).expect("recorded");
+            let (a, b) = (at(con.after_impulse_at), at(con.end));
+            let speed = |k: usize| h.velocity_x[k].hypot(h.velocity_y[k]);
+            let duration = t[b] - t[a];
+            let predicted = friction * g * alpha.sin() * duration;
+            let lost = speed(a) - speed(b);
+            assert!((lost / predicted - 1.0).abs() < 0.01, "{case}: lost {lost:.4} m/s, closed form {predicted:.4}");
+            // momentum: m Δv = contact impulse + weight component (tires ≈ 0 on this road)
+            let m = 1500.0;
+            let px = m * (h.velocity_x[b] - h.velocity_x[a]);
+            let py = m * (h.velocity_y[b] - h.velocity_y[a]) - m * g * alpha.sin() * duration;
+            assert!((con.impulse[0] / px - 1.0).abs() < 0.01, "{case}: {:.1} vs {px:.1} N s", con.impulse[0]);
+            assert!((con.impulse[1] / py - 1.0).abs() < 0.01, "{case}: {:.1} vs {py:.1} N s", con.impulse[1]);
+            let slid = h.x[b] - h.x[a];
+            let work = friction * m * g * alpha.sin() * slid;
+            assert!((con.friction_work / work - 1.0).abs() < 0.01, "{case}: {:.0} vs {work:.0} J", con.friction_work);
+            assert!(con.normal_work >= 0.0 && con.normal_work < 0.001 * con.friction_work, "{case}: {con:?}");
+            // no penetration growth: the CG stays where the first impulse left it
+            let y_after = h.y[a];
+            let deepest = h.y[a..=b].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            assert!(deepest - y_after < 0.005, "{case}: sank {:.4} m", deepest - y_after);
+        }
+    }
+}

@@ -61,11 +61,14 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
     ("Contact detection",
      "With automatic detection, outlines (convex polygons) are checked for overlap after "
      "every step; the impulse is exchanged at maximum engagement (penetration_time after "
-     "first contact, or earlier when the overlap stops growing), at the overlap centroid "
-     "(plus point_offset) with the contact plane from the overlap geometry unless fixed. While "
-     "the outlines still overlap after an impulse, a secondary impulse acts at the overlap "
-     "centroid while it approaches (secondary_point: centroid, the default) or at the point "
-     "of the overlap that approaches fastest (fastest_approach)."),
+     "first contact, or earlier when the overlap stops growing), on the struck face (the edge "
+     "of either outline along which they overlap least at first contact) at the overlap "
+     "centroid projected onto it (plus point_offset), unless the plane is fixed. While the "
+     "outlines still overlap after an impulse, the contact is resolved every step by plastic "
+     "impulses inside the friction cone at up to two points of the struck face and reported "
+     "per contact (sustained: per_step, the default), or by a secondary impulse every "
+     "penetration time while the bodies approach (sustained: secondary_impulses, PC-Crash's "
+     "procedure; at the overlap centroid or the fastest-approaching point)."),
     ("Deformation energy and EES",
      "The dissipated kinetic energy is split between two vehicles as between two springs in "
      "series under equal force, E_1/E_2 = k_2/k_1, with crush stiffness k proportional to the "
@@ -351,7 +354,29 @@ def _impacts_section(document: Mapping[str, Any]) -> str:
             ])
     bodies = _table(["#", "vehicle", "speed before → after (km/h)", "|Δv| (km/h)", "Δv X, Y (m/s)",
                      "Δ yaw rate (°/s)", "PDOF", "deformation energy (kJ)", "EES (km/h)"], body_rows)
-    return table + "<h3>Per vehicle</h3>" + bodies
+    return table + "<h3>Per vehicle</h3>" + bodies + _contacts_table(document)
+
+
+def _contacts_table(document: Mapping[str, Any]) -> str:
+    """Sustained contacts after an impulse (resolved every step): duration, impulse, work."""
+    contacts = document.get("contacts") or []
+    if not contacts:
+        return ""
+    rows = [[
+        f"<td>{escape(c.get('vehicle_name', ''))} – {escape(c.get('partner_name', ''))}</td>",
+        f'<td class="num">{_num(c.get("after_impulse_at"), 3)}</td>',
+        f'<td class="num">{_num(c.get("start"), 3)} – {_num(c.get("end"), 3)}</td>',
+        f'<td class="num">{_num(c.get("duration"), 3)}</td>',
+        f'<td class="num">{c.get("steps", "—")}</td>',
+        f'<td class="num">{_num(c.get("impulse_magnitude"), 2, 1e-3)}</td>',
+        f'<td class="num">{_num(c.get("normal_work"), 1, 1e-3)}</td>',
+        f'<td class="num">{_num(c.get("friction_work"), 1, 1e-3)}</td>',
+    ] for c in contacts]
+    return ('<h3>Sustained contact</h3><p class="muted">While the outlines still overlap after an '
+            "impulse, plastic contact impulses act every step inside the friction cone (no events); "
+            "their sums per contact:</p>"
+            + _table(["bodies", "after the impulse at (s)", "in contact (s)", "duration (s)", "steps",
+                      "|ΣP| (kN·s)", "normal work (kJ)", "friction work (kJ)"], rows))
 
 
 def _quantity(key: str, value: Any) -> str:

@@ -309,6 +309,38 @@ def _impact_entry(
     return entry
 
 
+def _contact_entry(
+    index: int,
+    record: Mapping[str, Any],
+    names: Sequence[str],
+    obstacle_names: Sequence[str],
+) -> dict[str, Any]:
+    """One sustained contact (``contact.sustained: per_step``): the core's record plus names,
+    its duration and the total |impulse|."""
+    vehicle = int(record.get("vehicle", 0))
+    impulse = [float(v) for v in record.get("impulse", (math.nan, math.nan))]
+    start, end = record.get("start"), record.get("end")
+    entry: dict[str, Any] = {
+        "index": index,
+        "vehicle": vehicle,
+        "vehicle_name": names[vehicle] if vehicle < len(names) else f"V{vehicle + 1}",
+        "partner": record.get("partner"),
+        "partner_name": partner_label(record.get("partner"), names, obstacle_names),
+        "after_impulse_at": record.get("after_impulse_at"),
+        "start": start,
+        "end": end,
+        "duration": (float(end) - float(start)) if start is not None and end is not None else None,
+        "steps": record.get("steps"),
+        "impulse": impulse,
+        "impulse_magnitude": math.hypot(impulse[0], impulse[1]),
+        "normal_work": record.get("normal_work"),
+        "friction_work": record.get("friction_work"),
+    }
+    for key, value in record.items():
+        entry.setdefault(key, value)
+    return entry
+
+
 def build_result_document(
     case: Any,
     spec: Mapping[str, Any] | None,
@@ -349,6 +381,10 @@ def build_result_document(
         "impacts": [
             _impact_entry(k, r, names, obstacle_names)
             for k, r in enumerate(_result_attr(result, "impacts") or [])
+        ],
+        "contacts": [
+            _contact_entry(k, r, names, obstacle_names)
+            for k, r in enumerate(_result_attr(result, "contacts") or [])
         ],
         "events": events,
         "evidence": list(evidence or []),

@@ -149,6 +149,11 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
             "bodies": bodies,
         })
 
+    contacts = []
+    for rec in getattr(result, "contacts", None) or []:
+        start, end = rec.get("start"), rec.get("end")
+        contacts.append({**rec, "duration": (end - start) if start is not None and end is not None else None})
+
     events = []
     for event in result.events or []:
         item = dict(event)
@@ -172,6 +177,7 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
             "obstacles": [{"name": n, "polygon": o.get("polygon")} for n, o in zip(obstacle_names, spec.get("obstacles") or [])],
             "friction_zones": (spec.get("road") or {}).get("friction_zones") or [],
             "impacts": impacts,
+            "contacts": contacts,
             "events": events,
             "evidence": evidence,
         })),

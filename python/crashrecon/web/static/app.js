@@ -390,6 +390,19 @@ class App {
       });
       root.append(h("h4", { text: "impacts" }), it);
     }
+    if ((r.contacts || []).length) {
+      // sustained contact after an impulse, resolved every step: one row per contact
+      const ct = h("table", { id: "table-contacts" }, h("tr", {}, ["bodies", "after impulse at (s)", "in contact (s)", "duration (s)", "|ΣP| (kN·s)", "normal work (kJ)", "friction work (kJ)"].map((c) => h("th", { text: c }))));
+      r.contacts.forEach((c) => {
+        const partner = c.partner && c.partner.vehicle !== undefined ? names[c.partner.vehicle] : (r.obstacles[c.partner && c.partner.obstacle] || {}).name || "obstacle";
+        const p = c.impulse || [NaN, NaN];
+        ct.append(h("tr", {}, h("td", { text: `${names[c.vehicle]} – ${partner}` }), h("td", { text: Number(c.after_impulse_at).toFixed(3) }),
+          h("td", { text: `${Number(c.start).toFixed(3)}–${Number(c.end).toFixed(3)}` }), h("td", { text: Number(c.duration).toFixed(3) }),
+          h("td", { text: (Math.hypot(p[0], p[1]) / 1000).toFixed(2) }), h("td", { text: (c.normal_work / 1000).toFixed(1) }),
+          h("td", { text: (c.friction_work / 1000).toFixed(1) })));
+      });
+      root.append(h("h4", { text: "sustained contact" }), ct);
+    }
     const ev = r.evidence || {};
     if (ev.items && ev.items.length) {
       const et = h("table", { id: "table-evidence" }, h("tr", {}, ["evidence", "residual", "tolerance", "error / tol", "ok"].map((c) => h("th", { text: c }))));
