@@ -128,7 +128,8 @@ def twin_evidence(test: RicsacTest, settings: Settings, values: dict[str, float]
     of the simulation at the measured speeds with the free parameters at ``values`` (spec
     paths of Table 3a fitted); a measured position that is not a free rest becomes the pose
     where the simulated path passes closest to it. With the key ``impacts``: what the
-    impulses of that simulation did (count; the secondary impulse that dissipated the most)."""
+    impulses of that simulation did (count; the secondary impulse that dissipated the most;
+    the sustained contacts, each with its span and work)."""
     from ..reconstruct.objective import set_spec_path
 
     f = settings.forward
@@ -157,8 +158,15 @@ def twin_evidence(test: RicsacTest, settings: Settings, values: dict[str, float]
                            "time": float(largest["time"]), "energy": float(largest["energy_dissipated"]),
                            "yaw_rate_before": [float(b["velocity_before"][2]) for b in largest["bodies"]],
                            "yaw_rate_after": [float(b["velocity_after"][2]) for b in largest["bodies"]],
-                           "vehicles": [int(b["vehicle"]) for b in largest["bodies"]]}}
+                           "vehicles": [int(b["vehicle"]) for b in largest["bodies"]]},
+                       "contacts": [_contact_summary(c) for c in result.contacts or []]}
     return twin
+
+
+def _contact_summary(contact: dict[str, Any]) -> dict[str, Any]:
+    """A sustained contact of a simulation: its span and the work its impulses did."""
+    return {"start": float(contact["start"]), "end": float(contact["end"]),
+            "work": float(contact["normal_work"] + contact["friction_work"])}
 
 
 def twin_profile_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, Any], profile: dict[str, Any],

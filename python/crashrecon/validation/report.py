@@ -731,17 +731,32 @@ def _ricsac10_sentence(t: dict[str, Any]) -> str:
 
 
 def _secondary_sentence(t: dict[str, Any]) -> str:
-    """The largest secondary impulse of RICSAC 10's 3a (fitted) simulation (from Table 3f's
-    twin run), where it changes the Honda's yaw rate."""
+    """What the contact after the impulse does in RICSAC 10's 3a (fitted) simulation (from
+    Table 3f's twin run): the sustained contacts (span, work) and the secondary impulse that
+    dissipated the most, with the Honda's yaw rate before and after it."""
     rows = [r for r in (t.get("twin_profile") or {}).get("tests", []) if r["test"] == 10]
-    sec = rows[0]["fitted_impacts"].get("largest_secondary") if rows and rows[0].get("fitted_impacts") else None
-    if not sec or 0 not in sec["vehicles"]:
+    impacts = rows[0].get("fitted_impacts") if rows else None
+    if not impacts:
         return ""
-    j = sec["vehicles"].index(0)
-    return (f" The 3a (fitted) simulation at the measured speeds supplies that moment: {rows[0]['fitted_impacts']['count'] - 1} "
-            f"secondary impulses between the outlines; the largest, at t = {_f(sec['time'], 3)} s ({_f(sec['energy'] / 1000.0, 1)} kJ) "
-            f"as the spinning Honda strikes the Torino again, takes the Honda's yaw rate from "
-            f"{_f(sec['yaw_rate_before'][j], 2, True)} to {_f(sec['yaw_rate_after'][j], 2, True)} rad/s.")
+    parts = []
+    spans = [(f"at t = {_f(c['start'], 3)} s" if c["end"] - c["start"] < 1e-9
+              else f"from t = {_f(c['start'], 3)} to {_f(c['end'], 3)} s") + f" ({_f(c['work'] / 1000.0, 1)} kJ)"
+             for c in impacts.get("contacts") or []]
+    if spans:
+        parts.append("the outlines still overlap after an impulse " + " and ".join(spans)
+                     + ", held by the contact impulses of every step (work in brackets)")
+    sec = impacts.get("largest_secondary")
+    n = impacts["count"] - 1
+    if sec and 0 in sec["vehicles"]:
+        j = sec["vehicles"].index(0)
+        which = "; the largest, at" if n > 1 else ", at"
+        parts.append(f"{n} further impulse{'s' if n != 1 else ''} between the outlines{which} "
+                     f"t = {_f(sec['time'], 3)} s ({_f(sec['energy'] / 1000.0, 1)} kJ) as the spinning Honda strikes "
+                     f"the Torino again, takes its yaw rate from {_f(sec['yaw_rate_before'][j], 2, True)} to "
+                     f"{_f(sec['yaw_rate_after'][j], 2, True)} rad/s")
+    if not parts:
+        return ""
+    return " In the 3a (fitted) simulation at the measured speeds, " + "; ".join(parts) + "."
 
 
 def _limits(rep: dict[str, Any]) -> str:
