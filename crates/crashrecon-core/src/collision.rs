@@ -221,6 +221,16 @@ fn critical_ratio(ktt: f64, knn: f64, ktn: f64, ut: f64, un: f64, e: f64) -> f64
     (knn * ut - (1.0 + e) * ktn * un) / ((1.0 + e) * ktt * un - ktn * ut)
 }
 
+/// Brach's critical impulse ratio μ₀ of two bodies at `point` with contact normal `normal`
+/// and restitution ε (see [`ImpulseSolution::critical_impulse_ratio`]); `None` for
+/// degenerate input or where it is not finite. Used by the stiffness model to fill the same
+/// record fields as the impulse laws.
+pub(crate) fn critical_impulse_ratio(b1: &ImpactBody, b2: &ImpactBody, point: Vec2, normal: Vec2, e: f64) -> Option<f64> {
+    let f = contact_frame(b1, b2, point, normal).ok()?;
+    let mu0 = critical_ratio(f.ktt, f.knn, f.ktn, f.ut, f.un, e);
+    mu0.is_finite().then_some(mu0)
+}
+
 /// The impulse of an impact by the law its parameters select: Brach's impulse ratio
 /// ([`brach_pim`]) when `params.impulse_ratio` is set, otherwise Kudlich–Slibar
 /// ([`kudlich_slibar`]).
@@ -542,7 +552,7 @@ fn point_velocity(b: &ImpactBody, r: Vec2) -> Vec2 {
     b.velocity + r.perp() * b.yaw_rate
 }
 
-fn degenerate_flags() -> ImpactFlags {
+pub(crate) fn degenerate_flags() -> ImpactFlags {
     ImpactFlags {
         degenerate: true,
         ..ImpactFlags::default()
@@ -550,7 +560,7 @@ fn degenerate_flags() -> ImpactFlags {
 }
 
 /// Zero impulse with normal velocity `un` before and after.
-fn no_impulse(un: f64, flags: ImpactFlags) -> ImpulseSolution {
+pub(crate) fn no_impulse(un: f64, flags: ImpactFlags) -> ImpulseSolution {
     ImpulseSolution {
         impulse: Vec2::ZERO,
         kind: ImpactKind::Separating,

@@ -24,8 +24,9 @@
 
 use crate::collision::{self, ImpactBody as CollisionBody, ImpactParams};
 use crate::geometry::{self, Vec2};
-use crate::model::Model;
+use crate::model::{ExplicitImpact, Model};
 use crate::results::{Event, EventKind, ImpactBody, ImpactKind, ImpactRecord, SustainedContact};
+use crate::stiffness::{self, ContactLine, StiffnessModel};
 use crate::spec::{Partner, SecondaryPoint, SustainedMode};
 use crate::state::State;
 use crate::step::Workspace;
@@ -261,17 +262,65 @@ pub fn exchange_impulse_along(
     let b1 = collision_body(model, state, Partner::Vehicle(vehicle));
     let b2 = collision_body(model, state, partner);
     let sol = collision::impulse(&b1, &b2, point, normal, params);
+    let e1_share = stiffness_energy_share(model, vehicle, partner);
+    let contact = Contact { vehicle, partner, point, normal, automatic };
+    apply_solution(state, model, contact, &sol, e1_share)
+}
 
-    // energy split between the bodies: equal force, springs in series ⇒ E₁/E₂ = k₂/k₁
+/// Body 1's share of the dissipated energy by the vehicles' relative crush stiffness:
+/// equal force, springs in series ⇒ E₁/E₂ = k₂/k₁ (1 against an obstacle).
+fn stiffness_energy_share(model: &Model, vehicle: usize, partner: Partner) -> f64 {
     let k1 = model.vehicles[vehicle].crush_stiffness;
-    let e1_share = match partner {
+    match partner {
         Partner::Vehicle(j) => {
             let k2 = model.vehicles[j].crush_stiffness;
             k2 / (k1 + k2)
         }
         Partner::Obstacle(_) => 1.0,
-    };
+    }
+}
 
+/// Exchange an explicit impact with the crush stiffness model (`stiffness.rs`): the
+/// contact is integrated at the current poses and its net velocity change applied at once,
+/// as an impulse would be; the record carries the pulse.
+pub fn exchange_stiffness(model: &Model, state: &mut State, impact: &ExplicitImpact, stiffness: &StiffnessModel) -> ImpactRecord {
+    let (vehicle, partner, point) = (impact.vehicle, impact.partner, impact.point);
+    let b1 = collision_body(model, state, Partner::Vehicle(vehicle));
+    let b2 = collision_body(model, state, partner);
+    let normal = oriented_normal(impact.plane_tangent, &b1, &b2, point);
+    let line = ContactLine { point, tangent: impact.plane_tangent, normal };
+    let solved = stiffness::solve(stiffness, &b1, &b2, line, impact.restitution, impact.friction);
+    // energy split by each face's own crush work; the stiffness rule when nothing crushed
+    let crush = &solved.pulse.crush_energy_j;
+    let crush_total: f64 = crush.iter().sum();
+    let e1_share = if crush.len() > 1 && crush_total > 0.0 {
+        (crush[0] / crush_total).clamp(0.0, 1.0)
+    } else {
+        stiffness_energy_share(model, vehicle, partner)
+    };
+    let contact = Contact { vehicle, partner, point, normal, automatic: false };
+    let mut rec = apply_solution(state, model, contact, &solved.solution, e1_share);
+    if solved.pulse.capped {
+        rec.flags.push("contact_duration_capped".to_string());
+    }
+    rec.pulse = Some(solved.pulse);
+    rec
+}
+
+/// Which bodies meet where, for [`apply_solution`].
+#[derive(Debug, Clone, Copy)]
+struct Contact {
+    vehicle: usize,
+    partner: Partner,
+    point: Vec2,
+    normal: Vec2,
+    automatic: bool,
+}
+
+/// Apply an impact's velocity changes to the state and build its record, with body 1 taking
+/// `e1_share` of the dissipated energy.
+fn apply_solution(state: &mut State, model: &Model, contact: Contact, sol: &collision::ImpulseSolution, e1_share: f64) -> ImpactRecord {
+    let Contact { vehicle, partner, point, normal, automatic } = contact;
     let mut bodies = Vec::with_capacity(2);
     let mut body_record = |state: &mut State, idx: usize, dv: Vec2, dw: f64, force_sign: f64, share: f64| {
         let vs = &mut state.vehicles[idx];
@@ -322,6 +371,7 @@ pub fn exchange_impulse_along(
         sideswipe: sol.sideswipe(),
         flags: sol.flags.names(),
         bodies,
+        pulse: None,
     }
 }
 

@@ -53,6 +53,7 @@ pub mod body3d;
 pub mod tire;
 pub mod loads;
 pub mod collision;
+pub mod stiffness;
 pub mod contact;
 pub mod state;
 pub mod step;

@@ -9,8 +9,11 @@ use crate::geometry::{self, Vec2};
 use crate::driver::SpeedFollower;
 use crate::inputs::{Sequence, VehicleInputs};
 use crate::spec::{
-    BrakeModel, DrivenAxle, OutlineSpec, Partner, ScenarioSpec, SecondaryPoint, SequenceSpec, TireModelKind,
-    VehicleSpec, DEFAULT_ALPHA_MAX,
+    BrakeModel, DrivenAxle, ImpactModelKind, ImpactSpec, OutlineSpec, Partner, ScenarioSpec, SecondaryPoint,
+    SequenceSpec, StiffnessSpec, TireModelKind, VehicleSpec, DEFAULT_ALPHA_MAX,
+};
+use crate::stiffness::{
+    CrushFace, StiffnessModel, MAX_CONTACT_DURATION_S, MAX_STATIONS, MAX_SUBSTEP_S, MIN_SUBSTEP_S,
 };
 use crate::steering::{Steering, SteeringMap};
 use crate::tire::{TireModel, TmEasy};
@@ -171,6 +174,17 @@ pub struct ExplicitImpact {
     pub friction: f64,
     /// Brach's impulse ratio as a fraction of μ₀ (replaces μ when set).
     pub impulse_ratio: Option<f64>,
+    /// How the impact is resolved.
+    pub model: ImpactModel,
+}
+
+/// The model of an explicit impact, validated.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ImpactModel {
+    /// Instantaneous impulse (`collision::impulse`: Kudlich–Slibar or Brach).
+    Impulse,
+    /// CRASH3 crush stiffness integrated through the contact (`stiffness::solve`).
+    Stiffness(StiffnessModel),
 }
 
 /// Automatic contact options, validated.
@@ -465,6 +479,7 @@ impl Model {
                     Some(r) => Some(in_range(&format!("{f}.impulse_ratio"), r, 0.0, 1.0)?),
                     None => None,
                 },
+                model: impact_model(&f, im)?,
             });
         }
         // stable sort keeps the given order for equal times
@@ -479,6 +494,82 @@ impl Model {
             options,
         })
     }
+}
+
+/// The model of explicit impact `im` (field path `f`): the impulse laws, or the stiffness
+/// model with its parameters checked.
+fn impact_model(f: &str, im: &ImpactSpec) -> Result<ImpactModel, ModelError> {
+    match (im.model, &im.stiffness) {
+        (ImpactModelKind::KudlichSlibar, None) => Ok(ImpactModel::Impulse),
+        (ImpactModelKind::KudlichSlibar, Some(_)) => Err(ModelError::new(
+            format!("{f}.stiffness"),
+            "is only used with \"model\": \"stiffness\"",
+        )),
+        (ImpactModelKind::Stiffness, None) => Err(ModelError::new(
+            format!("{f}.stiffness"),
+            "is required with \"model\": \"stiffness\"",
+        )),
+        (ImpactModelKind::Stiffness, Some(st)) => {
+            if im.impulse_ratio.is_some() {
+                return Err(ModelError::new(
+                    format!("{f}.impulse_ratio"),
+                    "is not used by \"model\": \"stiffness\" (it takes `friction`); remove it",
+                ));
+            }
+            stiffness_model(&format!("{f}.stiffness"), st, im.partner).map(ImpactModel::Stiffness)
+        }
+    }
+}
+
+/// Validate a stiffness block (field path `f`) against the impact's partner.
+fn stiffness_model(f: &str, st: &StiffnessSpec, partner: Partner) -> Result<StiffnessModel, ModelError> {
+    let width_m = positive(&format!("{f}.width"), st.width)?;
+    if !(1..=MAX_STATIONS).contains(&st.stations) {
+        return Err(ModelError::new(
+            format!("{f}.stations"),
+            format!("must be in [1, {MAX_STATIONS}], got {}", st.stations),
+        ));
+    }
+    let substep_s = positive(&format!("{f}.substep"), st.substep)?;
+    if substep_s > MAX_SUBSTEP_S {
+        return Err(ModelError::new(
+            format!("{f}.substep"),
+            format!("must be <= {MAX_SUBSTEP_S} s, got {substep_s}"),
+        ));
+    }
+    if substep_s < MIN_SUBSTEP_S {
+        return Err(ModelError::new(
+            format!("{f}.substep"),
+            format!(
+                "must be >= {MIN_SUBSTEP_S:e} s (at most 1e6 sub-steps over the {MAX_CONTACT_DURATION_S} s contact cap), got {substep_s:e}"
+            ),
+        ));
+    }
+    let (needed, what) = match partner {
+        Partner::Vehicle(_) => (2, "2 entries (body 1's face, body 2's face) for a vehicle partner"),
+        Partner::Obstacle(_) => (1, "1 entry (body 1's face; the obstacle is rigid) for an obstacle partner"),
+    };
+    if st.faces.len() != needed {
+        return Err(ModelError::new(format!("{f}.faces"), format!("needs {what}, got {}", st.faces.len())));
+    }
+    let faces = st
+        .faces
+        .iter()
+        .enumerate()
+        .map(|(k, face)| {
+            Ok(CrushFace {
+                a_n_per_m: non_negative(&format!("{f}.faces[{k}].a"), face.a)?,
+                b_n_per_m2: positive(&format!("{f}.faces[{k}].b"), face.b)?,
+            })
+        })
+        .collect::<Result<Vec<_>, ModelError>>()?;
+    Ok(StiffnessModel {
+        width_m,
+        stations: st.stations,
+        substep_s,
+        face1: faces[0],
+        face2: faces.get(1).copied(),
+    })
 }
 
 fn build_road(spec: &ScenarioSpec) -> Result<Road, ModelError> {

@@ -114,6 +114,42 @@ pub struct ImpactRecord {
     pub flags: Vec<String>,
     /// Body 1 and, for vehicle–vehicle impacts, body 2.
     pub bodies: Vec<ImpactBody>,
+    /// The force pulse of an impact solved by the stiffness model (`stiffness.rs`); absent
+    /// for the impulse laws.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pulse: Option<ImpactPulse>,
+}
+
+/// The force pulse of a stiffness impact (`stiffness.rs`). Times are from the impact time;
+/// per-vehicle lists follow the order of [`ImpactRecord::bodies`] (body 1, then body 2 when
+/// it is a vehicle).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ImpactPulse {
+    /// Sample times from the impact, s (every `stiffness::PULSE_SAMPLE_INTERVAL_S`, and the
+    /// end of the contact).
+    pub time_s: Vec<f64>,
+    /// Total normal contact force at each sample, N (≥ 0).
+    pub normal_force_n: Vec<f64>,
+    /// Per vehicle, its CG Δv since the impact began at each sample, world [X, Y], m/s.
+    pub delta_v_w: Vec<Vec<[f64; 2]>>,
+    /// Time from the impact to the end of the last sub-step with a contact force, s.
+    pub duration_s: f64,
+    /// Time from the impact to the largest mutual crush, s.
+    pub time_of_max_crush_s: f64,
+    /// Largest mutual crush δ (both faces together) at any station, m.
+    pub max_crush_m: f64,
+    /// Per vehicle, the residual crush at each station C1..CN, m: C1 at the end of the
+    /// damage width at −w/2 along the impact's plane tangent (`plane_angle`), CN at +w/2.
+    pub residual_crush_m: Vec<Vec<f64>>,
+    /// Per vehicle, the net crush work on its face (absorbed minus returned), J.
+    pub crush_energy_j: Vec<f64>,
+    /// Work of inter-body friction, J (≥ 0 up to round-off). The crush energies and this sum
+    /// to the kinetic energy lost.
+    pub friction_work_j: f64,
+    /// Sub-steps integrated.
+    pub substeps: u64,
+    /// The contact was still loaded at `stiffness::MAX_CONTACT_DURATION_S` and was cut there.
+    pub capped: bool,
 }
 
 /// Contact that persisted after an impulse while the outlines overlapped, resolved every

@@ -9,7 +9,7 @@ use crate::budget::{Budget, CHECK_EVERY_STEPS};
 use crate::collision::ImpactParams;
 use crate::contact::{self, ContactScratch, Pair, PairPhase};
 use crate::error::Interrupted;
-use crate::model::Model;
+use crate::model::{ImpactModel, Model};
 use crate::results::{Event, EventKind, History, ImpactRecord, SimResult, Status, VehicleHistory, VehicleOutcome};
 use crate::spec::Partner;
 use crate::state::State;
@@ -205,21 +205,26 @@ impl<'m> Simulation<'m> {
                 break;
             }
             self.next_explicit += 1;
-            let params = ImpactParams {
-                restitution: im.restitution,
-                friction: im.friction,
-                impulse_ratio: im.impulse_ratio,
+            let rec = match &im.model {
+                ImpactModel::Impulse => {
+                    let params = ImpactParams {
+                        restitution: im.restitution,
+                        friction: im.friction,
+                        impulse_ratio: im.impulse_ratio,
+                    };
+                    contact::exchange_impulse(
+                        m,
+                        &mut self.state,
+                        im.vehicle,
+                        im.partner,
+                        im.point,
+                        im.plane_tangent,
+                        params,
+                        false,
+                    )
+                }
+                ImpactModel::Stiffness(stiffness) => contact::exchange_stiffness(m, &mut self.state, im, stiffness),
             };
-            let rec = contact::exchange_impulse(
-                m,
-                &mut self.state,
-                im.vehicle,
-                im.partner,
-                im.point,
-                im.plane_tangent,
-                params,
-                false,
-            );
             contact::push_impact(rec, &mut self.impacts, &mut self.events);
             let (a, b) = (im.vehicle, im.partner);
             let t = self.state.time;

@@ -417,6 +417,60 @@ pub struct ImpactSpec {
     /// follows Brach's planar impact mechanics and `friction` is not used.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub impulse_ratio: Option<f64>,
+    /// Impact model: the instantaneous impulse (default; absent from the JSON when default)
+    /// or the force-based crush stiffness model (needs `stiffness`).
+    #[serde(default, skip_serializing_if = "ImpactModelKind::is_default")]
+    pub model: ImpactModelKind,
+    /// Crush stiffness parameters (`model: stiffness` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<StiffnessSpec>,
+}
+
+/// Which model resolves an explicit impact.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpactModelKind {
+    /// Instantaneous impulse (`collision.rs`): Kudlich–Slibar, or Brach's law when
+    /// `impulse_ratio` is set.
+    #[default]
+    KudlichSlibar,
+    /// CRASH3 linear crush stiffness integrated through the contact (`stiffness.rs`).
+    Stiffness,
+}
+
+impl ImpactModelKind {
+    /// Whether this is the default model (then it is left out of the JSON).
+    pub fn is_default(&self) -> bool {
+        *self == ImpactModelKind::default()
+    }
+}
+
+/// Parameters of the crush stiffness model of one impact (`stiffness.rs`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StiffnessSpec {
+    /// Damage width w over which the faces act, m (> 0), centred at the impact point along
+    /// the contact plane.
+    pub width: f64,
+    /// Stations N across the width (1..=50).
+    #[serde(default = "default_stiffness_stations")]
+    pub stations: usize,
+    /// Integration sub-step, s (5e-7 ..= 0.01).
+    #[serde(default = "default_stiffness_substep")]
+    pub substep: f64,
+    /// CRASH3 coefficients of the struck faces: `[body 1's, body 2's]` for a vehicle partner,
+    /// `[body 1's]` for an obstacle (rigid).
+    pub faces: Vec<CrushFaceSpec>,
+}
+
+/// CRASH3 linear crush stiffness of one face: force per unit width A + B·C.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CrushFaceSpec {
+    /// A, N/m (≥ 0).
+    pub a: f64,
+    /// B, N/m² (> 0).
+    pub b: f64,
 }
 
 /// Automatic contact detection.
@@ -530,6 +584,12 @@ fn default_restitution() -> f64 {
 }
 fn default_inter_friction() -> f64 {
     0.5
+}
+fn default_stiffness_stations() -> usize {
+    crate::stiffness::DEFAULT_STATIONS
+}
+fn default_stiffness_substep() -> f64 {
+    crate::stiffness::DEFAULT_SUBSTEP_S
 }
 fn default_penetration_time() -> f64 {
     0.05
