@@ -322,7 +322,7 @@ fn kinetic_energy(b: &ImpactBody, v: Vec2, w: f64) -> f64 {
 }
 
 /// Velocities after the station forces act for `h` seconds.
-fn apply_forces(b1: &ImpactBody, b2: &ImpactBody, start: &Velocities, stations: &[Station], f: &StepForces, n: Vec2, t: Vec2, h: f64) -> Velocities {
+fn apply_forces([b1, b2]: [&ImpactBody; 2], start: &Velocities, stations: &[Station], f: &StepForces, n: Vec2, t: Vec2, h: f64) -> Velocities {
     let mut out = *start;
     for (s, (&fn_, &ft)) in stations.iter().zip(f.normal_n.iter().zip(&f.tangent_n)) {
         // impulse on body 1 P = (f_n n + f_t t) h; body 2 gets −P
@@ -367,7 +367,8 @@ pub fn solve(model: &StiffnessModel, b1: &ImpactBody, b2: &ImpactBody, line: Con
     let vehicles = if b2.inv_mass > 0.0 { 2 } else { 1 };
     let start = Velocities { v1: b1.velocity, w1: b1.yaw_rate, v2: b2.velocity, w2: b2.yaw_rate };
     let u_before = start.relative(&station(b1, b2, line.point, n));
-    let inputs_ok = b1.velocity.is_finite() && b2.velocity.is_finite() && b1.cg.is_finite() && b2.cg.is_finite()
+    let inputs_ok = [b1.inv_mass, b1.inv_inertia, b2.inv_mass, b2.inv_inertia].iter().all(|x| x.is_finite() && *x >= 0.0)
+        && b1.velocity.is_finite() && b2.velocity.is_finite() && b1.cg.is_finite() && b2.cg.is_finite()
         && b1.yaw_rate.is_finite() && b2.yaw_rate.is_finite() && line.point.is_finite() && n.is_finite()
         && axis.is_finite() && h > 0.0 && h.is_finite() && model.width_m > 0.0;
 
@@ -430,7 +431,7 @@ pub fn solve(model: &StiffnessModel, b1: &ImpactBody, b2: &ImpactBody, line: Con
                 forces.tangent_n[i] = ft;
                 forces.limited[i] = limited;
             }
-            next = apply_forces(b1, b2, &vel, &stations, &forces, n, t, h);
+            next = apply_forces([b1, b2], &vel, &stations, &forces, n, t, h);
             for (i, s) in stations.iter().enumerate() {
                 // δ′ = δ − h (u_n + u′_n) / 2
                 let u_mean = 0.5 * (u0[i] + next.relative(s));
@@ -464,14 +465,15 @@ pub fn solve(model: &StiffnessModel, b1: &ImpactBody, b2: &ImpactBody, line: Con
         steps += 1;
         let time_s = steps as f64 * h;
 
-        // bookkeeping: peak force and whether the contact slid there, maximum crush, samples
-        let mean_force_n: f64 = forces.normal_n.iter().sum();
-        if mean_force_n > peak_force_n {
-            peak_force_n = mean_force_n;
+        // bookkeeping: peak force (of the sub-step's mean forces f̄) and whether the contact
+        // slid there, maximum crush, samples
+        let step_force_n: f64 = forces.normal_n.iter().sum();
+        if step_force_n > peak_force_n {
+            peak_force_n = step_force_n;
             let sliding_n: f64 = forces.normal_n.iter().zip(&forces.limited).filter(|(_, &l)| l).map(|(f, _)| f).sum();
-            sliding_at_peak = sliding_n > 0.5 * mean_force_n;
+            sliding_at_peak = sliding_n > 0.5 * step_force_n;
         }
-        if mean_force_n > 0.0 || total_force_n > 0.0 {
+        if step_force_n > 0.0 || total_force_n > 0.0 {
             last_loaded_s = time_s;
         }
         let deepest = stations.iter().map(|s| s.delta_m).fold(f64::NEG_INFINITY, f64::max);
@@ -479,7 +481,7 @@ pub fn solve(model: &StiffnessModel, b1: &ImpactBody, b2: &ImpactBody, line: Con
             max_crush_m = deepest;
             time_of_max_s = time_s;
         }
-        if steps % sample_every == 0 || separating {
+        if steps.is_multiple_of(sample_every) || separating {
             pulse.push_sample(time_s, total_force_n, &start, &vel, vehicles);
         }
         if separating {
@@ -491,8 +493,8 @@ pub fn solve(model: &StiffnessModel, b1: &ImpactBody, b2: &ImpactBody, line: Con
     for (j, s) in stations.iter().enumerate() {
         let residual = model.residual_crush(s.delta_max_m, e);
         let shares = model.unloading_shares(s.delta_max_m);
-        for k in 0..vehicles {
-            pulse.residual_crush_m[k][j] = residual * shares[k];
+        for (profile, share) in pulse.residual_crush_m.iter_mut().zip(shares) {
+            profile[j] = residual * share;
         }
     }
     pulse.duration_s = last_loaded_s;

@@ -222,11 +222,14 @@ fn error_of(impact_patch: impl Fn(&mut Value), partner: Value) -> String {
     Model::new(spec).expect_err("invalid model").to_string()
 }
 
+/// A patch of a valid stiffness impact, its partner, and the error expected.
+type InvalidCase = (Box<dyn Fn(&mut Value)>, Value, &'static str);
+
 #[test]
 fn invalid_stiffness_parameters_name_their_field() {
     let car2 = || json!({"vehicle": 1});
     let wall = || json!({"obstacle": 0});
-    let cases: Vec<(Box<dyn Fn(&mut Value)>, Value, &str)> = vec![
+    let cases: Vec<InvalidCase> = vec![
         (Box::new(|i| i["stiffness"]["faces"][0]["b"] = json!(-1.0)), car2(), "impacts[0].stiffness.faces[0].b: must be > 0, got -1"),
         (Box::new(|i| i["stiffness"]["faces"][1]["a"] = json!(-5.0)), car2(), "impacts[0].stiffness.faces[1].a: must be >= 0, got -5"),
         (Box::new(|i| i["stiffness"]["width"] = json!(0.0)), car2(), "impacts[0].stiffness.width: must be > 0, got 0"),
