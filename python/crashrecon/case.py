@@ -39,6 +39,7 @@ from pydantic import (
     Field,
     PrivateAttr,
     StrictBool,
+    StrictInt,
     ValidationError,
     ValidationInfo,
     WithJsonSchema,
@@ -833,8 +834,30 @@ _IMPULSE_RATIO_DOC = ("Brach's impulse ratio as a fraction of its critical value
                       "not used.")
 
 
+class CrushFace(_Model):
+    """CRASH3 linear crush stiffness of one struck face: force per unit width A + B C for
+    crush C (McHenry's CRASH3; e.g. RICSAC App. D category values: A 624 N/cm, B 23 N/cm^2)."""
+
+    a: Q("crush_stiffness_a", ge=0, le=1e8) = Field(description="A: force per unit width at zero crush.")
+    b: Q("crush_stiffness_b", gt=0, le=1e10) = Field(description="B: force per unit width per unit crush.")
+
+
+class ImpactStiffness(_Model):
+    """Parameters of the crush stiffness impact model (`model: stiffness`): the faces act over
+    `width`, centred at the impact point along the contact plane, in `stations` strips; the
+    contact is integrated with `substep` (the bodies' positions held, velocities changing)
+    until every strip has unloaded; the unloading slope returns epsilon^2 of each strip's
+    absorbed energy (docs/methods.md §1.5)."""
+
+    width: Q("length", gt=0, le=10) = Field(description="Damage width over which the faces act.")
+    stations: StrictInt = Field(6, ge=1, le=50, description="Strips across the width (6: the C1-C6 crush profile).")
+    substep: Q("time", ge=5e-7, le=0.01) = Field(1e-4, description="Integration sub-step through the contact.")
+    faces: list[CrushFace] = Field(min_length=1, max_length=2, description="A, B of body 1's struck face and, for a vehicle partner, of body 2's (an obstacle is rigid).")
+
+
 class Impact(_Model):
-    """An explicitly placed impact (Kudlich-Slibar impulse, or Brach's impulse ratio, at one point)."""
+    """An explicitly placed impact: the Kudlich-Slibar impulse, or Brach's impulse ratio, at one
+    point; or (`model: stiffness`) CRASH3 crush stiffness integrated through the contact."""
 
     vehicle: Ref = Field(description="Body 1: vehicle index (from 0) or name.")
     partner: Partner = Field(description="Body 2: `{vehicle: …}` or `{obstacle: …}`.")
@@ -844,6 +867,34 @@ class Impact(_Model):
     restitution: Fraction = Field(0.1, description="Coefficient of restitution epsilon (0 … 1).")
     friction: Q("dimensionless", ge=0, le=5) = Field(0.5, description=_FRICTION_DOC)
     impulse_ratio: Optional[Q("dimensionless", ge=0, le=1)] = Field(None, description=_IMPULSE_RATIO_DOC)
+    model: Literal["kudlich_slibar", "stiffness"] = Field(
+        "kudlich_slibar",
+        description="Impact model: the instantaneous impulse (`kudlich_slibar`; with `impulse_ratio`, Brach's law) or "
+                    "CRASH3 crush stiffness integrated through the contact (`stiffness`, needs `stiffness`; yields the "
+                    "force pulse, delta-v over time, the contact duration and the residual crush profile).")
+    stiffness: Optional[ImpactStiffness] = Field(None, description="Crush stiffness parameters (with `model: stiffness`).")
+
+    @model_validator(mode="after")
+    def _model_parameters(self):
+        errors = []
+        if self.model == "stiffness":
+            if self.stiffness is None:
+                errors.append((("stiffness",), "required with `model: stiffness`", None))
+            else:
+                want = 1 if self.partner.obstacle is not None else 2
+                if len(self.stiffness.faces) != want:
+                    what = "an obstacle partner (body 1's face only; the obstacle is rigid)" if want == 1 else \
+                        "a vehicle partner (body 1's face, then body 2's)"
+                    errors.append((("stiffness", "faces"), f"needs {want} entr{'y' if want == 1 else 'ies'} for {what}, "
+                                                           f"got {len(self.stiffness.faces)}",
+                                   len(self.stiffness.faces)))
+            if self.impulse_ratio is not None:
+                errors.append((("impulse_ratio",), "belongs to the impulse model, not to `model: stiffness`", None))
+        elif self.stiffness is not None:
+            errors.append((("stiffness",), "is only used with `model: stiffness`", None))
+        if errors:
+            raise _errors(errors, "Impact")
+        return self
 
 
 class Contact(_Model):

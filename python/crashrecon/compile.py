@@ -218,6 +218,14 @@ def _follow_speed(case: Case, i: int, follow: Any) -> dict[str, Any]:
     return {"target": target, "time_constant": follow.time_constant, "max_drive_force": follow.max_drive_force}
 
 
+def _stiffness(st: Any) -> dict[str, Any]:
+    """The core's `model: stiffness` fields of an impact (absent for the impulse model, so
+    that the spec and its hash of a case without them are unchanged)."""
+    return {"model": "stiffness", "stiffness": {
+        "width": st.width, "stations": st.stations, "substep": st.substep,
+        "faces": [{"a": f.a, "b": f.b} for f in st.faces]}}
+
+
 def compile_with_origins(case: Case) -> tuple[dict[str, Any], _Origins]:
     """The spec and the map from spec paths back to case paths."""
     origins = _Origins()
@@ -246,6 +254,7 @@ def compile_with_origins(case: Case) -> tuple[dict[str, Any], _Origins]:
             "friction": imp.friction,
             # absent unless given, so that the spec (and its hash) of a case without it is unchanged
             **({"impulse_ratio": imp.impulse_ratio} if imp.impulse_ratio is not None else {}),
+            **(_stiffness(imp.stiffness) if imp.model == "stiffness" else {}),
         })
     c = case.contact
     s = case.simulation

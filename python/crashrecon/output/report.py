@@ -354,7 +354,35 @@ def _impacts_section(document: Mapping[str, Any]) -> str:
             ])
     bodies = _table(["#", "vehicle", "speed before → after (km/h)", "|Δv| (km/h)", "Δv X, Y (m/s)",
                      "Δ yaw rate (°/s)", "PDOF", "deformation energy (kJ)", "EES (km/h)"], body_rows)
-    return table + "<h3>Per vehicle</h3>" + bodies + _contacts_table(document)
+    return table + "<h3>Per vehicle</h3>" + bodies + _pulse_table(document) + _contacts_table(document)
+
+
+def _pulse_table(document: Mapping[str, Any]) -> str:
+    """Impacts of the crush stiffness model: contact duration, peak force, crush per vehicle."""
+    rows = []
+    for im in document.get("impacts") or []:
+        pulse = im.get("pulse")
+        if not pulse:
+            continue
+        peak = max(pulse.get("normal_force_n") or [math.nan])
+        for k, b in enumerate(im.get("bodies") or []):
+            crush = (pulse.get("residual_crush_m") or [[]] * (k + 1))[k]
+            energy = (pulse.get("crush_energy_j") or [None] * (k + 1))[k]
+            rows.append([
+                f'<td class="num">{im["index"] + 1}</td>', f"<td>{_swatch(b['vehicle'], b.get('name', ''))}</td>",
+                f'<td class="num">{_num(pulse.get("duration_s"), 3)}</td>',
+                f'<td class="num">{_num(peak, 0, 1e-3)}</td>',
+                f'<td class="num">{_num(pulse.get("max_crush_m"), 2)}</td>',
+                f'<td class="num">{", ".join(_num(c, 0, 100.0) for c in crush) or "—"}</td>',
+                f'<td class="num">{_num(energy, 1, 1e-3)}</td>',
+            ])
+    if not rows:
+        return ""
+    return ('<h3>Crush stiffness impacts</h3><p class="muted">CRASH3 force per width A + B·C integrated through the '
+            "contact (positions held); residual crush across the contact width, C1 at the plane tangent's negative "
+            "end (docs/methods.md §1.5).</p>"
+            + _table(["#", "vehicle", "contact (s)", "peak force (kN)", "largest mutual crush (m)",
+                      "residual crush C1…Cn (cm)", "crush energy (kJ)"], rows))
 
 
 def _contacts_table(document: Mapping[str, Any]) -> str:

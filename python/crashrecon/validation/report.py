@@ -118,6 +118,13 @@ def _headline(rep: dict[str, Any]) -> str:
     out.append(f"- **Table 2 (impulse step)**: mean |error| of the separation velocity vector engine "
                f"{_f(s2['engine_error']['velocity_vector']['mean_abs'], 2)} m/s, Brach's PIM {_f(s2['brach_error']['velocity_vector']['mean_abs'], 2)} m/s; "
                f"yaw rate {_f(s2['engine_error']['yaw_rate']['mean_abs'], 2)} / {_f(s2['brach_error']['yaw_rate']['mean_abs'], 2)} rad/s.")
+    s6 = (t.get("stiffness") or {}).get("summary")
+    if s6:
+        out.append(f"- **Table 6 (crush stiffness model, blind)**: mean |error| of |Δv| {_f(s6['delta_v_pct']['mean_abs'])} %, "
+                   f"max {_f(s6['delta_v_pct']['max_abs'])} % (impulse model under the same rule "
+                   f"{_f(s6['delta_v_impulse_pct']['mean_abs'])} %, {_f(s6['delta_v_impulse_pct']['max_abs'])} %); contact "
+                   f"{_f(s6['duration_s']['mean'] * 1000.0, 0)} ms on average; residual crush: mean depth off by "
+                   f"{_f(s6['crush_mean_pct']['mean_abs'])} % (mean |error|), largest depth by {_f(s6['crush_max_pct']['mean_abs'])} %.")
     s1 = t["consistency"]["summary"]["momentum_residual_pct_of_sum"]
     rows1 = t["consistency"]["rows"]
     lo = min(r["momentum_residual_pct_of_sum"] for r in rows1)
@@ -670,6 +677,57 @@ def _table5(t: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
+def _table6(t: dict[str, Any]) -> str:
+    c = t.get("stiffness")
+    if not c:
+        return ""
+    out = ["## Table 6 — the crush stiffness impact model, blind\n",
+           "Table 2's impact step with the engine's second impact model (`model: stiffness`, docs/methods.md §1.5) "
+           "instead of the instantaneous impulse: each struck face with the CRASH3 A, B of its data file (App. D "
+           "category values), over the narrower of the two damage widths L, centred at the crush-centroid point on the "
+           f"rule's contact plane, {c['stations']} stations, ε and μ of the forward rule (3a); nothing fitted. |Δv| of the "
+           "CG from impact to separation (engine: at the separation delay of Table 2), measured against the data file's "
+           "pre-impact and separation velocities, with the impulse model's |Δv| under the same rule beside; the model's "
+           "residual crush (C1–C6 across the contact width) against the measured profile (mean and largest depth); the "
+           "energy the model's face absorbed against the CRASH3 energy of the measured profile with the same A, B.\n"]
+    rows = []
+    for r in c["rows"]:
+        rows.append([_vehicle_label(r), _f(r["width"], 2), _f(r["duration"] * 1000.0, 0), _f(r["peak_force"] / 1000.0, 0),
+                     _f(r["delta_v_measured"], 2), _f(r["delta_v_stiffness"], 2), _f(r["delta_v_error_pct"], 1, True),
+                     _f(r["delta_v_impulse"], 2), _f(r["delta_v_impulse_error_pct"], 1, True),
+                     f"{_f(r['crush_mean_measured'] * 100.0, 0)} / {_f(r['crush_mean_model'] * 100.0, 0)}",
+                     f"{_f(r['crush_max_measured'] * 100.0, 0)} / {_f(r['crush_max_model'] * 100.0, 0)}",
+                     ", ".join(_f(x * 100.0, 0) for x in r["crush_model"]),
+                     f"{_f(r['energy_crash3'] / 1000.0 if r['energy_crash3'] is not None else None, 1)} / "
+                     f"{_f(r['energy_model'] / 1000.0, 1)}"])
+    out.append(_table(["vehicle", "width m", "contact ms", "peak kN", "|Δv| meas m/s", "stiffness", "err %", "impulse",
+                       "err %", "mean crush meas / model cm", "max crush meas / model cm", "model C1–C6 cm",
+                       "crush energy CRASH3 / model kJ"], rows))
+    s6 = c["summary"]
+    out.append(_table(["summary (tests in statistics), error vs measured %", "mean", "SD", "mean |e|", "max |e| (n)"], [
+        ["|Δv|, stiffness model"] + _stat_cells(s6["delta_v_pct"]),
+        ["|Δv|, impulse model (same rule)"] + _stat_cells(s6["delta_v_impulse_pct"]),
+        ["mean residual crush"] + _stat_cells(s6["crush_mean_pct"]),
+        ["largest residual crush"] + _stat_cells(s6["crush_max_pct"]),
+        ["crush energy vs CRASH3 of the measured profile"] + _stat_cells(s6["energy_pct"]),
+    ]))
+    pairs = {}
+    for r in c["rows"]:
+        pairs.setdefault(r["test"], {})[r["vehicle"]] = r
+    uneven = max((p for p in pairs.values() if len(p) == 2),
+                 key=lambda p: max(p["v1"]["crush_max_measured"], p["v2"]["crush_max_measured"])
+                 / max(min(p["v1"]["crush_max_measured"], p["v2"]["crush_max_measured"]), 1e-3))
+    u1, u2 = uneven["v1"], uneven["v2"]
+    out.append("The crush splits between the faces by their stiffness alone (equal pressure on both), so with category "
+               "A, B the two faces crush alike; the measured profiles are far more uneven (RICSAC "
+               f"{u1['test']}: largest depth {_f(u1['crush_max_measured'] * 100.0, 0)} cm against "
+               f"{_f(u2['crush_max_measured'] * 100.0, 0)} cm; model {_f(u1['crush_max_model'] * 100.0, 0)} and "
+               f"{_f(u2['crush_max_model'] * 100.0, 0)} cm). The residual profile is nearly flat because "
+               "the bodies' positions are held through the contact. Δv depends on the faces only through the contact "
+               "duration and the friction at the stations, so it is close to the impulse model's.\n")
+    return "\n".join(out)
+
+
 def _profile_sentence(t: dict[str, Any]) -> str:
     prof = t.get("speed_profile") or {}
     if not prof or prof.get("pending"):
@@ -779,8 +837,9 @@ def _limits(rep: dict[str, Any]) -> str:
         "assumed. The impulse point follows from these.",
         "- **Frame handedness** of Day's site frame is inferred (geometry notes); a mirrored frame would move the "
         "lateral crush offsets, not the trajectories' shape.",
-        "- **Model**: one planar point impulse plus secondary contacts between rectangles; no crush stiffness, no "
-        "suspension or roll, a linear-saturating tire.",
+        "- **Model**: one planar point impulse plus contact between rectangles after it (Tables 2–5; Table 6 integrates "
+        "CRASH3 crush stiffness through the impact instead, positions held); no suspension or roll, a "
+        "linear-saturating tire.",
     ]) + "\n"
 
 
@@ -812,6 +871,7 @@ def render_markdown(rep: dict[str, Any]) -> str:
         _table3(t),
         _table4(t),
         _table5(t),
+        _table6(t),
         _limits(rep),
         f"## CI tracking\n\n`tests/python/test_validation_ricsac.py` reruns every table on every CI run (Tables 3a fitted, "
         f"3b, 3c, 3e and 3f with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 12 minutes) and "

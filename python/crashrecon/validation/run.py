@@ -11,6 +11,7 @@ from .data import RicsacTest, default_directory, load_tests
 from .impulse_tables import consistency_table, impulse_table, speed_table, study_b_table
 from .limits import runout_table, speed_profile_table, twin_profile_table
 from .settings import DEFAULT, Settings
+from .stiffness_table import stiffness_table
 from .trajectory import blind_energy_table, blind_table, fitted_table, forward_rule_table
 
 __all__ = ["SCHEMA", "run_ricsac", "tracked_figures"]
@@ -112,6 +113,8 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
     tables["speeds"] = speed_table(tests, settings)
     say("table 5: study B")
     tables["study_b"] = study_b_table(tests, settings)
+    say("table 6: crush stiffness model")
+    tables["stiffness"] = stiffness_table(tests, settings)
     report = {
         "schema": SCHEMA,
         "engine": {"name": "crashrecon", "version": engine.version()},
