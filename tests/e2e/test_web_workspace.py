@@ -379,10 +379,17 @@ def test_energy_evidence_is_edited_in_kj_and_compared_with_the_impact(page, arti
     assert page.errors == []
 
 
-def test_choosing_where_secondary_impulses_act_is_written_to_the_case_and_resimulates(page, artifacts):
-    # the open T-bone case has automatic contact with secondary impulses; switching the rule
-    # writes the choice to the file and reruns the engine with it
+def test_choosing_how_sustained_contact_is_resolved_is_written_to_the_case_and_resimulates(page, artifacts):
+    # the open T-bone case has automatic contact resolved every step (one impulse, one
+    # sustained contact); switching to PC-Crash's secondary impulses, then their point,
+    # writes each choice to the file and reruns the engine with it
     page.click('#tabs button[data-tab="collision"]')
+    assert state(page, "s.normalised.contact.sustained") == "per_step"
+    assert state(page, "s.result.impacts.length") == 1 and state(page, "s.result.contacts.length") == 1
+    page.locator('#tab-collision select[data-path="contact.sustained"]').select_option(label="secondary impulses (PC-Crash)")
+    idle(page)
+    assert state(page, "s.raw.contact.sustained") == "secondary_impulses"
+    assert state(page, "s.result.impacts.length") > 1 and state(page, "s.result.contacts.length") == 0
     choice = page.locator('#tab-collision select[data-path="contact.secondary_point"]')
     assert state(page, "s.normalised.contact.secondary_point") == "centroid"
     choice.select_option(label="fastest-approaching point")
@@ -391,4 +398,24 @@ def test_choosing_where_secondary_impulses_act_is_written_to_the_case_and_resimu
     assert state(page, "s.raw.contact.secondary_point") == "fastest_approach"
     assert state(page, "s.normalised.contact.secondary_point") == "fastest_approach"
     assert state(page, "s.result.impacts.length") >= 1
+    assert page.errors == []
+
+
+def test_an_impulse_ratio_typed_for_detected_impacts_makes_them_sideswipes_of_that_ratio(page, artifacts):
+    # Brach's impulse ratio as a fraction of mu0 instead of the friction law: typed into the
+    # contact card, written to the case, and every detected impact exchanges that ratio
+    page.click('#tabs button[data-tab="collision"]')
+    field = page.locator('#tab-collision input[data-path="contact.impulse_ratio"]')
+    field.fill("0.8")
+    field.press("Enter")
+    idle(page)
+    assert state(page, "s.raw.contact.impulse_ratio") == pytest.approx(0.8)
+    first = state(page, "s.result.impacts[0]")
+    assert first["automatic"] and first["sideswipe"]
+    assert first["impulse_ratio_fraction"] == pytest.approx(0.8, rel=1e-9)
+    assert "sideswipe" in page.locator("#table-impacts tr").nth(1).inner_text()
+    field.fill("")
+    field.press("Enter")
+    idle(page)
+    assert state(page, "s.raw.contact.impulse_ratio") is None
     assert page.errors == []

@@ -145,6 +145,8 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
             "plane_angle": math.atan2(float(normal[1]), float(normal[0])) - math.pi / 2,
             "impulse": rec.get("impulse"),
             "energy_dissipated": rec.get("energy_dissipated"),
+            "impulse_ratio_fraction": rec.get("impulse_ratio_fraction"),
+            "sideswipe": rec.get("sideswipe"),
             "flags": list(rec.get("flags") or []),
             "bodies": bodies,
         })

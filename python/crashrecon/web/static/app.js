@@ -367,7 +367,7 @@ class App {
         imp.bodies.forEach((b, j) => {
           it.append(h("tr", { class: cls, "data-impact": k, "data-group": group },
             h("td", { text: j === 0 ? (cls ? `↳ ${k}` : String(k)) : "" }), h("td", { text: j === 0 ? imp.time.toFixed(3) : "" }),
-            h("td", { text: b.name }), h("td", { text: j === 0 ? `${imp.kind}${imp.automatic ? " (auto)" : ""}` : "" }),
+            h("td", { text: b.name }), h("td", { text: j === 0 ? `${imp.kind}${imp.automatic ? " (auto)" : ""}${imp.sideswipe ? `, sideswipe μ/μ₀ ${Number(imp.impulse_ratio_fraction).toFixed(2)}` : ""}` : "" }),
             h("td", { text: spd(b.delta_v_magnitude) }), h("td", { text: `${Number(b.pdof_deg).toFixed(0)} / ${b.pdof_clock}` }),
             h("td", { text: b.ees === null ? "–" : spd(b.ees) }),
             h("td", { text: `${(b.kinetic_before / 1000).toFixed(1)} → ${(b.kinetic_after / 1000).toFixed(1)}` }),

@@ -356,6 +356,7 @@ export class Panel {
       card.append(this.field("contact plane", `${base}.plane_angle`, "angle"));
       card.append(this.field("restitution ε", `${base}.restitution`, "dimensionless"));
       card.append(this.field("friction μ", `${base}.friction`, "dimensionless"));
+      card.append(this.field("impulse ratio μ/μ₀", `${base}.impulse_ratio`, "dimensionless", { nullable: true, placeholder: "friction law" }));
       card.append(h("div", { class: "row" }, h("button", { class: "btn-remove-impact", text: "remove impact", onclick: () => this.app.edit([(s.raw.impacts || []).length > 1 ? { op: "remove", path: base } : { op: "remove", path: "impacts" }]) })));
       root.append(card);
     });
@@ -364,6 +365,7 @@ export class Panel {
     c.append(this.field("penetration time", "contact.penetration_time", "time"));
     c.append(this.field("restitution ε", "contact.restitution", "dimensionless"));
     c.append(this.field("friction μ", "contact.friction", "dimensionless"));
+    c.append(this.field("impulse ratio μ/μ₀", "contact.impulse_ratio", "dimensionless", { nullable: true, placeholder: "friction law" }));
     // the offset is a pair (and may be absent from the file): edit both numbers together
     const offset = (j) => (f) => {
       const parsed = parseField(f.input.value, "length");
@@ -374,7 +376,9 @@ export class Panel {
     };
     c.append(this.field("point offset x", "contact.point_offset[0]", "length", { editPath: "contact.point_offset", commit: offset(0) }));
     c.append(this.field("point offset y", "contact.point_offset[1]", "length", { editPath: "contact.point_offset", commit: offset(1) }));
-    c.append(this.field("contact plane", "contact.plane_angle", "angle", { nullable: true, placeholder: "from overlap" }));
+    c.append(this.field("contact plane", "contact.plane_angle", "angle", { nullable: true, placeholder: "struck face" }));
+    c.append(this.select("sustained contact", "contact.sustained",
+      [[null, "resolved every step (default)"], ["per_step", "resolved every step"], ["secondary_impulses", "secondary impulses (PC-Crash)"]]));
     c.append(this.select("secondary impulses at", "contact.secondary_point",
       [[null, "overlap centroid (default)"], ["centroid", "overlap centroid"], ["fastest_approach", "fastest-approaching point"]]));
     root.append(c);
