@@ -7,8 +7,8 @@
 # case meets its evidence (a test checks that every bundled example does); the tolerances
 # are set wide, as for marks placed by eye. The automatic contact lets the undeformed outlines
 # penetrate in place of crush (0.69 m when the impulse is exchanged, 50 ms after first touch);
-# the cars stay engaged for 0.78 s after it, a sustained contact resolved every step (one
-# contact record: its duration, impulse and work), and they come to rest 5 cm apart.
+# the cars stay engaged for 0.41 s after it, a sustained contact resolved every step (one
+# contact record: its duration, impulse and work), and they come to rest 0.46 m apart.
 schema: crashrecon/1
 name: T-bone, 90 deg, automatic contact
 description: >-
@@ -49,13 +49,13 @@ evidence:
   rest:
     - label: Eastbound rest (illustrative)
       vehicle: Eastbound
-      position: [1.9 m, 2.0 m]
-      heading: 60 deg
+      position: [1.7 m, 2.0 m]
+      heading: 70 deg
       tolerance: {position: 3 m, heading: 20 deg}
     - label: Northbound rest (illustrative)
       vehicle: Northbound
-      position: [5.2 m, 2.0 m]
-      heading: 36 deg
+      position: [5.9 m, 2.3 m]
+      heading: 25 deg
       tolerance: {position: 3 m, heading: 20 deg}
 
 free:

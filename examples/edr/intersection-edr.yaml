@@ -27,9 +27,9 @@ evidence:
   rest:
     # SYNTHETIC like the record: this case's simulated rests rounded to 0.5 m and 5 deg, given
     # wide tolerances (3 m, 20 deg) as if the rests were poorly documented
-    - {label: Eastbound rest (synthetic), vehicle: Eastbound, position: [2 m, 2 m], heading: 60 deg,
+    - {label: Eastbound rest (synthetic), vehicle: Eastbound, position: [1.5 m, 2 m], heading: 70 deg,
        tolerance: {position: 3 m, heading: 20 deg}}
-    - {label: Northbound rest (synthetic), vehicle: Northbound, position: [5 m, 2 m], heading: 35 deg,
+    - {label: Northbound rest (synthetic), vehicle: Northbound, position: [6 m, 2.5 m], heading: 25 deg,
        tolerance: {position: 3 m, heading: 20 deg}}
 edr:
   # the record as evidence: its pre-crash speeds (1 km/h) at their times relative to the

@@ -906,7 +906,7 @@ class Contact(_Model):
     friction: Q("dimensionless", ge=0, le=5) = Field(0.5, description="Inter-body mu used for detected impacts (up to 5, see `impacts[].friction`).")
     impulse_ratio: Optional[Q("dimensionless", ge=0, le=1)] = Field(
         None, description="Brach's impulse ratio mu/mu0 used for detected impacts instead of `friction` (see `impacts[].impulse_ratio`).")
-    point_offset: Point = Field((0.0, 0.0), description="Offset [x, y] added to the default impulse point (the overlap centroid projected onto the struck face), world frame.")
+    point_offset: Point = Field((0.0, 0.0), description="Offset [x, y] added to the default impulse point (the overlap centroid; against an obstacle's face, projected onto it), world frame.")
     plane_angle: Optional[Q("angle", ge=-100 * math.pi, le=100 * math.pi)] = Field(None, description="Fixed contact-plane angle (world) instead of the struck face (the edge of either outline along which they overlap least at first contact).")
     sustained: Literal["per_step", "secondary_impulses"] = Field(
         "per_step",

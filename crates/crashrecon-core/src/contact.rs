@@ -7,8 +7,9 @@
 //! there. The contact plane is the *struck face*: the edge, of either outline, along whose
 //! outward normal the outlines overlap least at first contact
 //! (`geometry::least_penetration_face`), followed as the bodies move; the impulse point
-//! defaults to the overlap centroid projected onto that face (plus `point_offset`; see
-//! [`contact_frame`] for the rule and its sources); the plane is overridable.
+//! defaults to the overlap centroid, on a rigid obstacle's face projected onto it (plus
+//! `point_offset`; see [`contact_frame`] for the rule and its sources); the plane is
+//! overridable.
 //! The penetration time counts from the first touch, interpolated inside the step of first
 //! overlap (depth over approach speed), so the impulse time does not depend on the step.
 //! After an impulse the pair is *separating*. Contact that persists while the outlines
@@ -87,23 +88,27 @@ pub enum PairPhase {
 /// Contact plane and impulse point of an overlap against the struck face `face`: the plane
 /// is the face's line at the current poses, its normal the face's outward normal when the
 /// face is body 2's (pointing from body 2 towards body 1) and the reverse when it is body
-/// 1's; the point is the overlap centroid projected onto that line. Returns
-/// (point, normal); `None` when the face is degenerate.
+/// 1's. The point is the overlap centroid, moved onto the face's line when the face is a
+/// rigid obstacle's (`rigid_b` and the face is body 2's). Returns (point, normal); `None`
+/// when the face is degenerate.
 ///
 /// **Impulse point rule.** PC-Crash leaves the point to the user, who places it at maximum
 /// engagement "taking the local stiffness of the bodies into account" (Steffan & Moser, SAE
 /// 960886); Brach, Brach & Pongetti (SAE 2014-01-0469, fitted d₁, φ of 41 IIHS
 /// small-overlap tests) and PIM generally put the impulse centre on the crush surface, in
-/// the middle of the contact. The rigid outlines do not deform, so the crush surface at
-/// maximum engagement is the struck face's line, and the middle of the contact is the
-/// overlap centroid's projection onto it (the centroid itself lies half the penetration
-/// depth inside the struck body).
-pub fn contact_frame(face: geometry::Face, a: &[Vec2], b: &[Vec2], centroid: Vec2) -> Option<(Vec2, Vec2)> {
+/// the middle of the contact. The rigid outlines do not deform, so the crush surface is
+/// estimated: between two vehicles it lies between their undeformed faces, and the overlap
+/// centroid — midway through the overlap, where two faces of equal stiffness meet — is the
+/// neutral choice (it keeps two like cars in a mirror-symmetric crash symmetric); against a
+/// rigid obstacle's face nothing of the obstacle crushes, so the crush surface is that face
+/// and the point is the centroid projected onto it.
+pub fn contact_frame(face: geometry::Face, a: &[Vec2], b: &[Vec2], centroid: Vec2, rigid_b: bool) -> Option<(Vec2, Vec2)> {
     let d = face.direction(a, b)?;
     // outward normal of a counter-clockwise edge: the edge turned −90° (−ẑ × d)
     let outward = -d.perp();
     let normal = if face.of_b { outward } else { -outward };
-    Some((face.project(a, b, centroid)?, normal))
+    let point = if face.of_b && rigid_b { face.project(a, b, centroid)? } else { centroid };
+    Some((point, normal))
 }
 
 /// A pair of bodies that may collide.
@@ -454,7 +459,7 @@ pub fn detect(
                 // the struck face: least penetration while it is at most one step deep
                 let least = geometry::least_penetration_face(&scratch.a, &scratch.b);
                 let face = least.map(|f| f.0);
-                let (point, normal) = frame(face, scratch, &ov);
+                let (point, normal) = frame(face, pair, scratch, &ov);
                 // first touch inside the step: t − depth / approach speed (at most one step back)
                 let approach = -approach_speed(model, state, pair, point, normal);
                 let back = match least {
@@ -479,12 +484,12 @@ pub fn detect(
                         let (pt, n) = if ov.area < last_area {
                             (last_point, last_normal)
                         } else {
-                            frame(face, scratch, &ov)
+                            frame(face, pair, scratch, &ov)
                         };
                         fire(model, state, pair, pt, n, ov.area.max(last_area), face, impacts, events);
                     }
                     Some(ov) => {
-                        let (point, normal) = frame(face, scratch, &ov);
+                        let (point, normal) = frame(face, pair, scratch, &ov);
                         pair.phase = PairPhase::Engaging {
                             since,
                             face,
@@ -530,7 +535,7 @@ pub fn detect(
                     SECONDARY_APPROACH_SPEED
                 };
                 // secondary impact while still overlapping: only where the bodies approach
-                let (point, normal) = frame(face, scratch, &ov);
+                let (point, normal) = frame(face, pair, scratch, &ov);
                 match c.secondary_point {
                     SecondaryPoint::Centroid => {
                         if approach_speed(model, state, pair, point + c.point_offset, normal) < -threshold {
@@ -550,9 +555,9 @@ pub fn detect(
 pub const SUSTAINED_PASSES: usize = 2;
 
 /// [`SustainedMode::PerStep`]: resolve the persisting contact of `pair` for this step. The
-/// manifold is up to two points on the struck face's line: the ends of the overlap polygon
-/// along the face (one point, the projected centroid, when they coincide or there is no
-/// face). Where a point approaches (u·n < 0), a plastic impulse (ε = 0, inter-body μ, or
+/// manifold is up to two points on the line through the default impulse point parallel to
+/// the struck face: the ends of the overlap polygon along the face (one point, the default
+/// impulse point, when they coincide or there is no face). Where a point approaches (u·n < 0), a plastic impulse (ε = 0, inter-body μ, or
 /// the impulse-ratio law) stops the approach; [`SUSTAINED_PASSES`] Gauss–Seidel passes over
 /// the points. No event is recorded; the contact's duration, impulse and work accumulate
 /// in `pair.sustained`. `since` is the time of the impulse this contact follows.
@@ -566,22 +571,20 @@ fn sustain(
     since: f64,
 ) {
     let c = &model.contact;
-    let (centroid_point, normal) = frame(face, scratch, ov);
-    // manifold: the overlap's extreme points along the face, on the face's line
-    let mut points = [centroid_point; 2];
+    let (centre, normal) = frame(face, pair, scratch, ov);
+    // manifold: the overlap's extreme points along the face, on the line through the
+    // default impulse point parallel to the face (the estimated crush surface, see
+    // [`contact_frame`])
+    let mut points = [centre; 2];
     let mut count = 1;
     if let (Some(f), Some(poly)) = (face, geometry::convex_overlap(&scratch.a, &scratch.b)) {
         if let Some(d) = f.direction(&scratch.a, &scratch.b) {
-            let key = |p: &Vec2| p.dot(d);
-            let lo = poly.polygon.iter().min_by(|a, b| key(a).total_cmp(&key(b)));
-            let hi = poly.polygon.iter().max_by(|a, b| key(a).total_cmp(&key(b)));
-            if let (Some(&lo), Some(&hi)) = (lo, hi) {
-                if let (Some(pl), Some(ph)) = (f.project(&scratch.a, &scratch.b, lo), f.project(&scratch.a, &scratch.b, hi)) {
-                    if (ph - pl).norm() > 1e-6 {
-                        points = [pl, ph];
-                        count = 2;
-                    }
-                }
+            let key = |p: &Vec2| (*p - centre).dot(d);
+            let lo = poly.polygon.iter().map(key).fold(f64::INFINITY, f64::min);
+            let hi = poly.polygon.iter().map(key).fold(f64::NEG_INFINITY, f64::max);
+            if hi - lo > 1e-6 && lo.is_finite() && hi.is_finite() {
+                points = [centre + d * lo, centre + d * hi];
+                count = 2;
             }
         }
     }
@@ -671,8 +674,9 @@ pub fn sustained_contacts(pairs: &[Pair]) -> Vec<SustainedContact> {
 /// overlap `ov` of the outlines in `scratch`: [`contact_frame`] on the struck face, or,
 /// without a usable face, the overlap centroid and the plane of
 /// [`geometry::convex_overlap`].
-fn frame(face: Option<geometry::Face>, scratch: &ContactScratch, ov: &geometry::OverlapSummary) -> (Vec2, Vec2) {
-    face.and_then(|f| contact_frame(f, &scratch.a, &scratch.b, ov.centroid))
+fn frame(face: Option<geometry::Face>, pair: &Pair, scratch: &ContactScratch, ov: &geometry::OverlapSummary) -> (Vec2, Vec2) {
+    let rigid_b = matches!(pair.partner, Partner::Obstacle(_));
+    face.and_then(|f| contact_frame(f, &scratch.a, &scratch.b, ov.centroid, rigid_b))
         .unwrap_or((ov.centroid, ov.plane_tangent.perp()))
 }
 

@@ -493,8 +493,8 @@ pub struct ContactSpec {
     /// `friction` when set (see [`ImpactSpec::impulse_ratio`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub impulse_ratio: Option<f64>,
-    /// Impulse point offset added to the default impulse point (the overlap centroid
-    /// projected onto the struck face), world frame, m.
+    /// Impulse point offset added to the default impulse point (the overlap centroid; on a
+    /// rigid obstacle's face, projected onto it), world frame, m.
     #[serde(default)]
     pub point_offset: [f64; 2],
     /// Fixed contact-plane angle (rad, world) instead of the one from the overlap geometry.

@@ -597,9 +597,31 @@ fn inline_rear_end_contact_plane_is_the_rear_face_and_gives_no_lateral_delta_v()
             }
             assert_eq!(im.kind, ImpactKind::Full, "{case}");
         }
-        // the impulse point lies on car 2's rear face (x = 0 − 2.4 at the impulse)
-        let rear = im.bodies[1].pose[0] - 2.4;
-        assert!((im.point[0] - rear).abs() < 1e-9, "{case}: point {:?}, rear face {rear}", im.point);
+        // the impulse point lies midway between car 1's front and car 2's rear (the overlap
+        // centroid: two faces of like stiffness meet in the middle)
+        let (front, rear) = (im.bodies[0].pose[0] + 2.1, im.bodies[1].pose[0] - 2.4);
+        let middle = 0.5 * (front + rear);
+        assert!((im.point[0] - middle).abs() < 1e-9, "{case}: point {:?}, front {front}, rear {rear}", im.point);
+    }
+}
+
+#[test]
+fn two_like_cars_in_a_mirror_symmetric_offset_crash_yaw_alike() {
+    // two identical cars head-on, left front corners overlapping by 25 % of the width, the
+    // same speed: the crash is symmetric under a half turn about the contact's centre, so
+    // both cars must leave with the same speed change and yaw rate (in their own frames).
+    // Putting the impulse point on one car's undeformed face broke that symmetry (yaw
+    // rates 263 and 112 °/s in the IIHS vehicle-to-vehicle runs).
+    for friction in [0.3, 0.8] {
+        let y_b = 0.9 - 0.25 * 1.8 + 0.9;
+        let (_, im) = first_automatic_impact(car(-2.3, 0.0, 0.0, 15.0), car(2.3, y_b, std::f64::consts::PI, 15.0), friction);
+        let (b1, b2) = (&im.bodies[0], &im.bodies[1]);
+        let dv = |b: &crashrecon_core::results::ImpactBody| b.delta_v[0].hypot(b.delta_v[1]);
+        assert!((dv(b1) - dv(b2)).abs() < 1e-9 * dv(b1), "μ {friction}: Δv {} vs {}", dv(b1), dv(b2));
+        assert!((b1.delta_yaw_rate - b2.delta_yaw_rate).abs() < 1e-9 * b1.delta_yaw_rate.abs(),
+                "μ {friction}: Δr {} vs {}", b1.delta_yaw_rate, b2.delta_yaw_rate);
+        // and they turn towards the struck (left) side, counter-clockwise
+        assert!(b1.delta_yaw_rate > 0.0, "μ {friction}: {}", b1.delta_yaw_rate);
     }
 }
 

@@ -34,6 +34,8 @@ from dataclasses import dataclass
 from importlib import resources
 from typing import Any, Callable
 
+import numpy as np
+
 from .brach_worked import FT, golden_sideswipe, load_worked_example
 
 __all__ = ["BarrierTest", "VEHICLE_CLASS", "barrier_case", "golden_sideswipe", "load_barrier_tests",
@@ -98,6 +100,42 @@ def load_barrier_tests() -> list[BarrierTest]:
     return out
 
 
+#: IIHS vehicle-to-vehicle test cars → vehicle database class record. Every car of these
+#: tests (Ford Taurus, Ford Fusion, Mitsubishi Galant, Volvo S60) is a mid-size sedan.
+V2V_CLASS = "generic-intermediate"
+
+
+@dataclass(frozen=True)
+class VehicleToVehicleCar:
+    """One car of a vehicle-to-vehicle row of Brach et al.'s Appendix 2 (SI)."""
+
+    iihs_id: str              # test id with the a/b suffix
+    vehicle: str
+    overlap: float | None     # fraction of the car's width; None for the 15° oblique tests
+    v0: float                 # impact speed, m/s
+    dv: float                 # measured |ΔV|, m/s
+    omega: float              # measured post-impact yaw rate, rad/s (magnitude as printed)
+    sideswipe: bool
+
+
+def load_vehicle_to_vehicle_tests() -> list[tuple[VehicleToVehicleCar, VehicleToVehicleCar]]:
+    """The vehicle-to-vehicle rows of ``vehicle-to-vehicle.csv``, paired by test (a, b)."""
+    text = _data("vehicle-to-vehicle.csv").read_text(encoding="utf-8")
+    rows = csv.DictReader(io.StringIO("\n".join(line for line in text.splitlines() if not line.startswith("#"))))
+    cars = []
+    for r in rows:
+        overlap = float(r["overlap"].rstrip("%")) / 100.0 if r["overlap"].endswith("%") else None
+        cars.append(VehicleToVehicleCar(
+            iihs_id=r["iihs_id"], vehicle=r["vehicle"], overlap=overlap, v0=float(r["v0_fps"]) * FT,
+            dv=float(r["dV_fps"]) * FT, omega=math.radians(float(r["Omega_degps"])), sideswipe=r["sideswipe"] == "1"))
+    pairs = []
+    for a, b in zip(cars[::2], cars[1::2]):
+        if not (a.iihs_id.endswith("a") and b.iihs_id.endswith("b") and a.iihs_id[:-1] == b.iihs_id[:-1]):
+            raise ValueError(f"vehicle-to-vehicle.csv: rows {a.iihs_id} and {b.iihs_id} are not the a/b cars of one test")
+        pairs.append((a, b))
+    return pairs
+
+
 # ---------------------------------------------------------------------------------------
 # blind barrier runs
 # ---------------------------------------------------------------------------------------
@@ -131,6 +169,29 @@ def barrier_case(test: BarrierTest, contact: dict[str, Any] | None = None) -> di
     }
 
 
+def _after_contact(res: Any, vehicle: int) -> tuple[list[float], list[float], int, Any] | None:
+    """Velocity [V_X, V_Y, r] of ``vehicle`` before its first impulse and after its contact
+    within :data:`CONTACT_WINDOW` (the last impulse, or the end of a sustained contact after
+    it, whichever is later), the impulse count and the first impulse record."""
+    impacts = [im for im in res.impacts if im["time"] <= CONTACT_WINDOW + 1e-9
+               and vehicle in [b["vehicle"] for b in im["bodies"]]]
+    if not impacts:
+        return None
+    j0 = [b["vehicle"] for b in impacts[0]["bodies"]].index(vehicle)
+    j1 = [b["vehicle"] for b in impacts[-1]["bodies"]].index(vehicle)
+    before = impacts[0]["bodies"][j0]["velocity_before"]
+    after = impacts[-1]["bodies"][j1]["velocity_after"]
+    ends = [c["end"] for c in res.contacts or [] if c["start"] <= CONTACT_WINDOW + 1e-9
+            and c["end"] > impacts[-1]["time"]
+            and (c["vehicle"] == vehicle or c["partner"].get("vehicle") == vehicle)]
+    if ends:
+        # the recorded state just after the sustained contact ends
+        time = res.history["time"]
+        k = min(int(np.searchsorted(time, max(ends) + 1e-9)), len(time) - 1)
+        after = [float(v) for v in res.history["velocity"][vehicle, k]]
+    return before, after, len(impacts), impacts[0]
+
+
 def run_barrier(test: BarrierTest, contact: dict[str, Any] | None = None) -> dict[str, Any]:
     """Simulated ΔVx, ΔVy (signs as measured), Ω and the impulse count of one blind run."""
     from ..case import parse_case
@@ -138,15 +199,63 @@ def run_barrier(test: BarrierTest, contact: dict[str, Any] | None = None) -> dic
     from ..engine import simulate
 
     spec = compile_case(parse_case(barrier_case(test, contact)))
-    res = simulate(spec)
-    impacts = [im for im in res.impacts if im["time"] <= CONTACT_WINDOW + 1e-9]
-    if not impacts:
+    got = _after_contact(simulate(spec), 0)
+    if got is None:
         return {"dvx": 0.0, "dvy": 0.0, "omega": 0.0, "impulses": 0, "sideswipe": None, "impulse_ratio_fraction": None}
-    v0 = impacts[0]["bodies"][0]["velocity_before"]
-    v1 = impacts[-1]["bodies"][0]["velocity_after"]
-    first = impacts[0]
-    return {"dvx": v0[0] - v1[0], "dvy": -(v1[1] - v0[1]), "omega": v1[2], "impulses": len(impacts),
+    v0, v1, count, first = got
+    return {"dvx": v0[0] - v1[0], "dvy": -(v1[1] - v0[1]), "omega": v1[2], "impulses": count,
             "sideswipe": bool(first["sideswipe"]), "impulse_ratio_fraction": first["impulse_ratio_fraction"]}
+
+
+# ---------------------------------------------------------------------------------------
+# blind vehicle-to-vehicle runs
+# ---------------------------------------------------------------------------------------
+
+def vehicle_to_vehicle_case(a: VehicleToVehicleCar, b: VehicleToVehicleCar,
+                            contact: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The case file of a blind vehicle-to-vehicle run: car a heads +X, car b −X (head-on),
+    their left (driver) front corners overlapping by the test's share of a's width, each at
+    its impact speed, 0.3 m apart at t = 0."""
+    from ..vehicles import VehicleDatabase
+
+    rec = VehicleDatabase().get(V2V_CLASS)
+    width = float(rec.si("width"))
+    to_front = float(rec.si("front_overhang")) + float(rec.si("cg_to_front_axle"))
+    y_b = width / 2 - a.overlap * width + width / 2   # b's left side at a's left side − overlap
+    gap = 0.3
+    return {
+        "schema": "crashrecon/1",
+        "name": f"IIHS {a.iihs_id[:-1]} blind",
+        "vehicles": [
+            {"model": V2V_CLASS, "name": f"{a.vehicle} (a)",
+             "initial": {"x": f"{-(to_front + gap / 2)} m", "y": "0 m", "heading": "0 deg", "speed": f"{a.v0} m/s"}},
+            {"model": V2V_CLASS, "name": f"{b.vehicle} (b)",
+             "initial": {"x": f"{to_front + gap / 2} m", "y": f"{y_b} m", "heading": "180 deg", "speed": f"{b.v0} m/s"}},
+        ],
+        "contact": {"enabled": True} | (contact or {}),
+        "simulation": {"t_max": "1.0 s", "record_interval": "10 ms"},
+    }
+
+
+def run_vehicle_to_vehicle(a: VehicleToVehicleCar, b: VehicleToVehicleCar,
+                           contact: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """Simulated |ΔV| and Ω (positive counter-clockwise: towards the struck left side) of
+    both cars of one blind run."""
+    from ..case import parse_case
+    from ..compile import compile_case
+    from ..engine import simulate
+
+    res = simulate(compile_case(parse_case(vehicle_to_vehicle_case(a, b, contact))))
+    out = []
+    for i in (0, 1):
+        got = _after_contact(res, i)
+        if got is None:
+            out.append({"dv": 0.0, "omega": 0.0, "impulses": 0, "sideswipe": None, "impulse_ratio_fraction": None})
+            continue
+        v0, v1, count, first = got
+        out.append({"dv": math.hypot(v1[0] - v0[0], v1[1] - v0[1]), "omega": v1[2], "impulses": count,
+                    "sideswipe": bool(first["sideswipe"]), "impulse_ratio_fraction": first["impulse_ratio_fraction"]})
+    return out
 
 
 def _err(sim: float, meas: float) -> float:
@@ -178,9 +287,41 @@ def run_iihs(contact: dict[str, Any] | None = None, progress: Callable[[str], No
         errs = [abs(r["error_pct"][k]) for r in counted]
         stats[k] = {"mean_abs_error_pct": sum(errs) / len(errs), "max_abs_error_pct": max(errs),
                     "mean_error_pct": sum(r["error_pct"][k] for r in counted) / len(counted)}
+    v2v = _vehicle_to_vehicle_rows(contact, progress)
+    run = [r for r in v2v if r["simulated"] is not None]
+    v2v_stats = {}
+    for k in ("dv", "omega"):
+        errs = [r["error_pct"][k] for r in run]
+        v2v_stats[k] = ({"mean_abs_error_pct": sum(abs(e) for e in errs) / len(errs),
+                         "max_abs_error_pct": max(abs(e) for e in errs),
+                         "mean_error_pct": sum(errs) / len(errs)} if errs else None)
     return {"schema": "crashrecon-iihs-report/1", "golden": golden, "barrier": rows, "statistics": stats,
             "tests_counted": len(counted), "yaw_sign_right": sum(r["yaw_sign_right"] for r in counted),
+            "vehicle_to_vehicle": v2v, "vehicle_to_vehicle_statistics": v2v_stats,
+            "vehicle_to_vehicle_cars_run": len(run),
+            "vehicle_to_vehicle_yaw_sign_right": sum(r["yaw_sign_right"] for r in run),
             "contact": contact or {}}
+
+
+def _vehicle_to_vehicle_rows(contact: dict[str, Any] | None, progress: Callable[[str], None] | None) -> list[dict[str, Any]]:
+    """One row per car of the vehicle-to-vehicle tests; the 15° oblique tests (no overlap
+    given) are listed without a run."""
+    rows = []
+    for a, b in load_vehicle_to_vehicle_tests():
+        if progress:
+            progress(f"IIHS {a.iihs_id[:-1]}")
+        sims = run_vehicle_to_vehicle(a, b, contact) if a.overlap is not None else [None, None]
+        for car, sim in zip((a, b), sims):
+            rows.append({
+                "iihs_id": car.iihs_id, "vehicle": car.vehicle, "class_record": V2V_CLASS, "overlap": car.overlap,
+                "v0": car.v0, "sideswipe_measured": car.sideswipe,
+                "measured": {"dv": car.dv, "omega": car.omega},
+                "simulated": sim,
+                "error_pct": None if sim is None else {"dv": _err(sim["dv"], car.dv), "omega": _err(sim["omega"], car.omega)},
+                "yaw_sign_right": None if sim is None else sim["omega"] > 0,
+                "not_run": None if sim is not None else "15° oblique: the paper gives no overlap to place the cars by",
+            })
+    return rows
 
 
 # ---------------------------------------------------------------------------------------
@@ -263,6 +404,57 @@ def render_markdown(rep: dict[str, Any]) -> str:
     lines += [
         "",
         "Targets (issue 16): yaw sign right on every test, mean |error| ≤ 10 % on ΔVx and ≤ 20 % on Ω.",
+        "",
+        "## Blind: automatic contact with the engine defaults on the vehicle-to-vehicle tests",
+        "",
+        f"Each test: two `{V2V_CLASS}` class records (every car of these tests is a mid-size sedan),",
+        "head-on, car a heading +X and car b −X, their left (driver) front corners overlapping by the",
+        "test's share of the width, each at its impact speed, no braking, automatic contact with the",
+        "default parameters. |ΔV| = change of the CG velocity, Ω = yaw rate after the contact (the last",
+        "impulse, or the end of a sustained contact after it) within 0.5 s, positive counter-clockwise",
+        "(towards the struck left side; the paper prints magnitudes). The two 15° oblique tests give no",
+        "overlap and are listed without a run.",
+        "",
+        "| test | vehicle (record) | overlap | v0 m/s | \\|ΔV\\| meas / sim m/s | err | Ω meas / sim °/s | err "
+        "| impulses | sideswipe meas / sim |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for r in rep.get("vehicle_to_vehicle", []):
+        m, s = r["measured"], r["simulated"]
+        overlap = "15° oblique" if r["overlap"] is None else f"{100 * r['overlap']:.0f} %"
+        if s is None:
+            lines.append(f"| {r['iihs_id']} | {r['vehicle']} ({r['class_record']}) | {overlap} | {r['v0']:.2f} "
+                         f"| {m['dv']:.2f} / – | – | {math.degrees(m['omega']):.0f} / – | – | – "
+                         f"| {'yes' if r['sideswipe_measured'] else 'no'} / – |")
+            continue
+        e = r["error_pct"]
+        ss = "–" if s["sideswipe"] is None else ("yes" if s["sideswipe"] else "no")
+        lines.append(
+            f"| {r['iihs_id']} | {r['vehicle']} ({r['class_record']}) | {overlap} | {r['v0']:.2f} "
+            f"| {m['dv']:.2f} / {s['dv']:.2f} | {e['dv']:+.1f} % | {math.degrees(m['omega']):.0f} / "
+            f"{math.degrees(s['omega']):.0f} | {e['omega']:+.1f} % | {s['impulses']} "
+            f"| {'yes' if r['sideswipe_measured'] else 'no'} / {ss} |")
+    vs = rep.get("vehicle_to_vehicle_statistics") or {}
+    if vs.get("dv"):
+        lines += [
+            "",
+            f"Over the {rep['vehicle_to_vehicle_cars_run']} cars run: yaw sign right on "
+            f"{rep['vehicle_to_vehicle_yaw_sign_right']} of {rep['vehicle_to_vehicle_cars_run']}.",
+            "",
+            "| | mean \\|error\\| | max \\|error\\| | mean error (bias) |",
+            "|---|---:|---:|---:|",
+        ]
+        for k, label in (("dv", "\\|ΔV\\|"), ("omega", "Ω")):
+            lines.append(f"| {label} | {vs[k]['mean_abs_error_pct']:.1f} % | {vs[k]['max_abs_error_pct']:.1f} % "
+                         f"| {vs[k]['mean_error_pct']:+.1f} % |")
+    lines += [
+        "",
+        "## Not run: the crush stiffness impact model",
+        "",
+        "The stiffness model (`impacts[].model: stiffness`) needs the CRASH3 A, B of each struck face. No",
+        "source in this repository gives them for these 2001–2012 cars (the RICSAC App. D values are",
+        "1970s category values), and the model acts on explicit impacts only, with the poses held",
+        "through the contact; RICSAC Table 6 (`docs/validation/ricsac.md`) runs it where A, B are given.",
         "",
     ]
     return "\n".join(lines)
