@@ -21,6 +21,11 @@ class CancelToken:
 STATUS_CODES: dict[str, int]
 MAX_STEPS: float
 MAX_RECORDED_SAMPLES: float
+STIFFNESS_DEFAULT_STATIONS: int
+STIFFNESS_MAX_STATIONS: int
+STIFFNESS_DEFAULT_SUBSTEP_S: float
+STIFFNESS_MIN_SUBSTEP_S: float
+STIFFNESS_MAX_SUBSTEP_S: float
 
 def version() -> str: ...
 def build_info() -> dict[str, Any]: ...

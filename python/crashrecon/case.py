@@ -834,6 +834,16 @@ _IMPULSE_RATIO_DOC = ("Brach's impulse ratio as a fraction of its critical value
                       "not used.")
 
 
+#: The crush stiffness model's limits and defaults, the core's ``stiffness::DEFAULT_STATIONS``,
+#: ``MAX_STATIONS``, ``DEFAULT_SUBSTEP_S``, ``MIN_SUBSTEP_S``, ``MAX_SUBSTEP_S`` (a test checks
+#: they agree with ``crashrecon._core``; the schema must load without the compiled core).
+STIFFNESS_DEFAULT_STATIONS = 6
+STIFFNESS_MAX_STATIONS = 50
+STIFFNESS_DEFAULT_SUBSTEP_S = 1e-4
+STIFFNESS_MIN_SUBSTEP_S = 5e-7
+STIFFNESS_MAX_SUBSTEP_S = 0.01
+
+
 class CrushFace(_Model):
     """CRASH3 linear crush stiffness of one struck face: force per unit width A + B C for
     crush C (McHenry's CRASH3; e.g. RICSAC App. D category values: A 624 N/cm, B 23 N/cm^2)."""
@@ -850,8 +860,10 @@ class ImpactStiffness(_Model):
     absorbed energy (docs/methods.md §1.5)."""
 
     width: Q("length", gt=0, le=10) = Field(description="Damage width over which the faces act.")
-    stations: StrictInt = Field(6, ge=1, le=50, description="Strips across the width (6: the C1-C6 crush profile).")
-    substep: Q("time", ge=5e-7, le=0.01) = Field(1e-4, description="Integration sub-step through the contact.")
+    stations: StrictInt = Field(STIFFNESS_DEFAULT_STATIONS, ge=1, le=STIFFNESS_MAX_STATIONS,
+                                description="Strips across the width (6: the C1-C6 crush profile).")
+    substep: Q("time", ge=STIFFNESS_MIN_SUBSTEP_S, le=STIFFNESS_MAX_SUBSTEP_S) = Field(
+        STIFFNESS_DEFAULT_SUBSTEP_S, description="Integration sub-step through the contact.")
     faces: list[CrushFace] = Field(min_length=1, max_length=2, description="A, B of body 1's struck face and, for a vehicle partner, of body 2's (an obstacle is rigid).")
 
 

@@ -102,3 +102,11 @@ def test_the_report_lists_a_stiffness_impacts_contact_and_crush(tmp_path):
     html = write_report({"name": "stiffness"}, spec, result, tmp_path / "report.html").read_text(encoding="utf-8")
     assert "Crush stiffness impacts" in html
     assert f"{pulse['duration_s']:.3f}" in html and f"{max(pulse['normal_force_n']) / 1000:.0f}" in html
+
+
+@requires_core
+def test_the_schemas_stiffness_limits_are_the_cores():
+    from crashrecon import _core, case
+
+    for name in ("DEFAULT_STATIONS", "MAX_STATIONS", "DEFAULT_SUBSTEP_S", "MIN_SUBSTEP_S", "MAX_SUBSTEP_S"):
+        assert getattr(case, f"STIFFNESS_{name}") == getattr(_core, f"STIFFNESS_{name}"), name

@@ -272,6 +272,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STATUS_CODES", codes)?;
     m.add("MAX_STEPS", crashrecon_core::model::MAX_STEPS)?;
     m.add("MAX_RECORDED_SAMPLES", crashrecon_core::model::MAX_RECORDED_SAMPLES)?;
+    // the crush stiffness model's limits and defaults (the case schema states the same)
+    m.add("STIFFNESS_DEFAULT_STATIONS", crashrecon_core::stiffness::DEFAULT_STATIONS)?;
+    m.add("STIFFNESS_MAX_STATIONS", crashrecon_core::stiffness::MAX_STATIONS)?;
+    m.add("STIFFNESS_DEFAULT_SUBSTEP_S", crashrecon_core::stiffness::DEFAULT_SUBSTEP_S)?;
+    m.add("STIFFNESS_MIN_SUBSTEP_S", crashrecon_core::stiffness::MIN_SUBSTEP_S)?;
+    m.add("STIFFNESS_MAX_SUBSTEP_S", crashrecon_core::stiffness::MAX_SUBSTEP_S)?;
     // the gravity the engine integrates with: Python imports it, never re-types it
     m.add("G", crashrecon_core::G)?;
     Ok(())
