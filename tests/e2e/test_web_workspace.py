@@ -379,10 +379,18 @@ def test_energy_evidence_is_edited_in_kj_and_compared_with_the_impact(page, arti
     assert page.errors == []
 
 
+def _open(page, path):
+    page.select_option("#file-select", path)
+    page.click("#btn-open")
+    page.wait_for_function(f"() => window.crashrecon.state.path === '{path}' && window.crashrecon.state.result")
+    idle(page)
+
+
 def test_choosing_how_sustained_contact_is_resolved_is_written_to_the_case_and_resimulates(page, artifacts):
-    # the open T-bone case has automatic contact resolved every step (one impulse, one
-    # sustained contact); switching to PC-Crash's secondary impulses, then their point,
-    # writes each choice to the file and reruns the engine with it
+    # the T-bone case has automatic contact resolved every step (one impulse, one sustained
+    # contact); switching to PC-Crash's secondary impulses, then their point, writes each
+    # choice to the file and reruns the engine with it
+    _open(page, "cases/tbone-90deg-auto.yaml")
     page.click('#tabs button[data-tab="collision"]')
     assert state(page, "s.normalised.contact.sustained") == "per_step"
     assert state(page, "s.result.impacts.length") == 1 and state(page, "s.result.contacts.length") == 1
@@ -404,6 +412,7 @@ def test_choosing_how_sustained_contact_is_resolved_is_written_to_the_case_and_r
 def test_an_impulse_ratio_typed_for_detected_impacts_makes_them_sideswipes_of_that_ratio(page, artifacts):
     # Brach's impulse ratio as a fraction of mu0 instead of the friction law: typed into the
     # contact card, written to the case, and every detected impact exchanges that ratio
+    _open(page, "cases/tbone-90deg-auto.yaml")
     page.click('#tabs button[data-tab="collision"]')
     field = page.locator('#tab-collision input[data-path="contact.impulse_ratio"]')
     field.fill("0.8")

@@ -34,11 +34,11 @@ def parse_spec_rs() -> tuple[dict[str, dict[str, tuple[str, str | None]]], dict[
         default = None
         for line in m.group(2).splitlines():
             line = line.strip()
-            d = re.match(r'#\[serde\(default(?: = "(\w+)")?(, skip_serializing_if = "Option::is_none")?\)\]', line)
+            d = re.match(r'#\[serde\(default(?: = "(\w+)")?(, skip_serializing_if = "[\w:]+")?\)\]', line)
             if d:
                 default = d.group(1) or "Default"
                 if d.group(2):
-                    default = "Omitted"  # absent from the JSON when None: older specs stay unchanged
+                    default = "Omitted"  # absent from the JSON when None / the default: older specs stay unchanged
             f = re.match(r"pub (\w+): (.+),$", line)
             if f:
                 fields[f.group(1)] = (f.group(2).strip(), default)
@@ -164,7 +164,19 @@ def test_an_impulse_ratio_is_written_only_where_the_case_gives_one():
     check(spec, "ScenarioSpec", "spec")
     assert spec["impacts"][0]["impulse_ratio"] == pytest.approx(0.8)
     assert spec["contact"]["impulse_ratio"] == pytest.approx(0.6)
-    assert set(spec["impacts"][0]) == set(STRUCTS["ImpactSpec"])
+    # every field but the stiffness model's (written only with `model: stiffness`)
+    assert set(spec["impacts"][0]) == set(STRUCTS["ImpactSpec"]) - {"model", "stiffness"}
+
+
+def test_the_stiffness_model_is_written_only_where_the_case_chooses_it():
+    assert {"model", "stiffness"} <= set(STRUCTS["ImpactSpec"]) - written("ImpactSpec")
+    assert not {"model", "stiffness"} & set(compiled(base())["impacts"][0])
+    data = base()
+    data["impacts"][0] |= {"model": "stiffness", "stiffness": {"width": "1 m", "faces": [{"a": 1, "b": 2}, {"a": 3, "b": 4}]}}
+    spec = compiled(data)
+    check(spec, "ScenarioSpec", "spec")
+    assert spec["impacts"][0]["model"] == "stiffness"
+    assert set(spec["impacts"][0]["stiffness"]) == set(STRUCTS["StiffnessSpec"])
 
 
 def test_compiled_values_are_si_and_radians():

@@ -83,7 +83,9 @@ def test_mutated_cases_that_load_never_crash_the_core(data):
     except CaseError:
         return
     # keep runs short: the property is about robustness, not about the motion
-    spec["options"]["t_max"] = min(spec["options"]["t_max"], 1.0)
+    # (but no shorter than the last explicit impact, which must lie inside the run)
+    last_impact = max((im["time"] for im in spec.get("impacts") or []), default=0.0)
+    spec["options"]["t_max"] = min(spec["options"]["t_max"], max(1.0, last_impact))
     spec["options"]["dt"] = max(spec["options"]["dt"], 0.002)
     result = engine.simulate(spec)
     assert result.status in ("at_rest", "time_limit", "numerical_failure")

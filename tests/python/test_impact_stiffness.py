@@ -1,12 +1,14 @@
 """The crush stiffness impact model from the case file: `impacts[].model: stiffness` with
 CRASH3 A, B per face compiles to the core (units converted at the edge), the impulse model's
 spec stays as it was, bad parameters are reported at their field, and a car driven into a
-wall with B only crushes as far as the linear spring says (C = v sqrt(m / (B w)))."""
+wall with B only crushes as far as the linear spring says (C = v sqrt(m / (B w))). Also the
+other way of parameterising an impact, Brach's impulse ratio, as a sensitivity parameter."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from case_helpers import base, problems_of, requires_core
@@ -110,3 +112,27 @@ def test_the_schemas_stiffness_limits_are_the_cores():
 
     for name in ("DEFAULT_STATIONS", "MAX_STATIONS", "DEFAULT_SUBSTEP_S", "MIN_SUBSTEP_S", "MAX_SUBSTEP_S"):
         assert getattr(case, f"STIFFNESS_{name}") == getattr(_core, f"STIFFNESS_{name}"), name
+
+
+@requires_core
+def test_brachs_impulse_ratio_is_a_sensitivity_parameter_by_case_path():
+    # an impact given by mu/mu0 instead of friction: the study's `extra` parameter on
+    # impacts[0].impulse_ratio reaches the engine (each level moves the rests), while the
+    # friction it replaces is inert
+    from crashrecon.sensitivity.oat import run_oat
+    from crashrecon.sensitivity.study import prepare_case, study_from_dict, study_parameters
+
+    data = base()
+    data["impacts"][0]["impulse_ratio"] = 0.8
+    data["contact"] = {"enabled": False}
+    prepared = prepare_case(parse_case(data, vehicle_db=NO_DB))
+    study = study_from_dict({"only": ["collision_velocities"],
+                             "extra": [{"path": "impacts[0].impulse_ratio", "low": 0.5, "high": 1.0},
+                                       {"path": "impacts[0].friction", "low": 0.2, "high": 1.0}]})
+    params = study_parameters(study, [prepared])
+    result = run_oat([prepared], params, levels=5)
+    by_key = {s.parameter.key: s for s in result.series}
+    ratio, friction = by_key["impacts[0].impulse_ratio"], by_key["impacts[0].friction"]
+    spread = lambda s: float(np.ptp(s.rest_pose[:, 0, :2], axis=0).max())  # noqa: E731
+    assert spread(ratio) > 0.05
+    assert spread(friction) < 1e-9
