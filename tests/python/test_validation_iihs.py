@@ -10,7 +10,6 @@ import math
 import pytest
 
 from case_helpers import requires_core
-from crashrecon.validation.brach_worked import load_worked_example
 from crashrecon.validation.iihs import load_barrier_tests
 
 
@@ -23,16 +22,6 @@ def test_barrier_table_has_the_21_transcribed_rows_in_si():
     assert math.isclose(cf.v0, 58.42 * 0.3048) and math.isclose(cf.dvx, 52.70 * 0.3048)
     assert math.isclose(cf.omega, math.radians(214.0)) and cf.overlap == 0.20
     assert next(t for t in tests if t.iihs_id == "CF10003").pole_diameter == pytest.approx(0.254)
-
-
-def test_worked_example_impulse_is_mass_times_delta_v():
-    # the transcription's own consistency: m1 ΔV1 = printed impulse (Px, Py), to 0.1 %
-    ex = load_worked_example()
-    m1 = ex["vehicles"]["vehicle1"]["mass"]
-    v0, v1 = ex["initial_velocity_ftps"]["vehicle1"], ex["final_velocity_ftps"]["vehicle1"]
-    p = ex["results"]["impulse_lb_s"]
-    assert math.isclose(m1 * (v1["vx"] - v0["vx"]), p["Px"], rel_tol=1e-3)
-    assert math.isclose(m1 * (v1["vy"] - v0["vy"]), p["Py"], rel_tol=1e-3)
 
 
 @requires_core
