@@ -15,6 +15,8 @@ from typer.testing import CliRunner
 
 from case_helpers import EXAMPLES, FIXTURE_VEHICLE, REPO, requires_core
 from crashrecon import cli
+from crashrecon.cli import _common
+from crashrecon.errors import CrashreconError
 from crashrecon.schema_doc import markdown_reference
 
 runner = CliRunner()
@@ -131,7 +133,7 @@ def test_ctrl_c_exits_130(monkeypatch, tmp_path):
     def interrupted(path):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "_load", interrupted)
+    monkeypatch.setattr(_common, "load_case_file", interrupted)
     result = run("simulate", str(GOOD), "-o", str(tmp_path / "out"))
     assert result.exit_code == 130
     assert "Traceback" not in result.output
@@ -142,7 +144,7 @@ def test_internal_error_is_short(monkeypatch):
     def broken(path):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(cli, "_load", broken)
+    monkeypatch.setattr(_common, "load_case_file", broken)
     monkeypatch.delenv("CRASHRECON_DEBUG", raising=False)
     result = run("check", str(GOOD))
     assert result.exit_code == 1
@@ -163,7 +165,7 @@ def test_simulate_flow_with_a_stand_in_engine(monkeypatch, tmp_path):
     import crashrecon.output as output
 
     monkeypatch.setattr(compile_module, "_core", lambda: None)
-    monkeypatch.setattr(cli, "_engine", lambda: SimpleNamespace(simulate=lambda spec: fake_result(), version=lambda: "test"))
+    monkeypatch.setattr(_common, "engine_module", lambda: SimpleNamespace(simulate=lambda spec: fake_result(), version=lambda: "test"))
     seen = {}
 
     def write(case, spec, result, outdir, fmt="csv", evidence=None, engine_version="?", case_sha256="?"):
@@ -187,9 +189,9 @@ def test_simulate_flow_with_a_stand_in_engine(monkeypatch, tmp_path):
 
 def test_missing_engine_is_a_user_error(monkeypatch, tmp_path):
     def missing():
-        raise cli.CrashreconError("the compiled engine crashrecon._core is not available")
+        raise CrashreconError("the compiled engine crashrecon._core is not available")
 
-    monkeypatch.setattr(cli, "_engine", missing)
+    monkeypatch.setattr(_common, "engine_module", missing)
     out = tmp_path / "out"
     assert_user_error(run("simulate", str(GOOD), "-o", str(out)), "not available")
     assert not out.exists()
@@ -327,7 +329,7 @@ def test_simulate_refuses_a_folder_holding_other_files_before_running(tmp_path, 
     def never(*args, **kwargs):
         raise AssertionError("the engine must not run")
 
-    monkeypatch.setattr(cli, "_run_engine", never)
+    monkeypatch.setattr(_common, "run_engine", never)
     out = tmp_path / "out"
     out.mkdir()
     (out / "notes.txt").write_text("mine")

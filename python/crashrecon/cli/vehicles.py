@@ -1,5 +1,7 @@
-"""``crashrecon vehicles import`` and ``crashrecon vehicles search``.
+"""``crashrecon vehicles list|show|import|search``: the vehicle database.
 
+    crashrecon vehicles list
+    crashrecon vehicles show ricsac-chevelle-1974
     crashrecon vehicles import sheet.csv [-o DIR] [--force]
     crashrecon vehicles search "ford fusion" [--year 2009]
 
@@ -17,23 +19,68 @@ from typing import Optional
 
 import typer
 
+from ..errors import CrashreconError
+from . import _common
+
 __all__ = ["register"]
 
 _USER_ENV = "CRASHRECON_USER_VEHICLES"
 
 
+@_common.guarded
+def vehicles_list() -> None:
+    """List the vehicles in the database."""
+    from ..vehicles import load_database
+
+    db = load_database()
+    problems = db.problems()
+    if problems:
+        raise CrashreconError("the vehicle database has problems:\n" + "\n".join(f"  {p}" for p in problems))
+    from rich.table import Table
+
+    table = Table(title=f"vehicle database ({db.directory})", title_justify="left")
+    for col in ("id", "name", "class", "mass (kg)", "wheelbase (m)", "length (m)"):
+        table.add_column(col, justify="right" if "(" in col else "left", no_wrap=col == "id")
+    for record in db.records():
+        table.add_row(record.id, record.name, record.vehicle_class, _common.fmt(record.si("mass"), 0),
+                      _common.fmt(record.si("wheelbase")), _common.fmt(record.si("length")))
+    _common.stdout_console().print(table)
+
+
+@_common.guarded
+def vehicles_show(vehicle_id: str = typer.Argument(..., metavar="ID", help="Vehicle id.")) -> None:
+    """Show one vehicle's values with their sources."""
+    from ..vehicles import load_database
+
+    record = load_database().get(vehicle_id)
+    out = _common.stdout_console()
+    out.print(f"{record.id}: {record.name} ({record.vehicle_class})")
+    if record.notes:
+        out.print(record.notes)
+    from rich.table import Table
+
+    table = Table(show_lines=True)
+    table.add_column("value")
+    table.add_column("as written")
+    table.add_column("SI", justify="right")
+    table.add_column("source / estimate")
+    for name, value in record.values.items():
+        si = value.si if isinstance(value.si, str) else f"{value.si:.6g}"
+        table.add_row(name, str(value.raw), si, value.provenance)
+    out.print(table)
+
+
 def _default_outdir() -> Path:
     """The first user folder (``$CRASHRECON_USER_VEHICLES``), else ``./vehicles``."""
-    from .vehicles import user_directories
+    from ..vehicles import user_directories
 
     users = user_directories()
     return users[0] if users else Path("vehicles")
 
 
 def _import(sheet: Path, outdir: Optional[Path], force: bool) -> None:
-    from .cli import _stdout
-    from .vehicle_import import read_sheet, write_records
-    from .vehicles import load_database
+    from ..vehicle_import import read_sheet, write_records
+    from ..vehicles import load_database
 
     db = load_database()
     target = outdir if outdir is not None else _default_outdir()
@@ -43,7 +90,7 @@ def _import(sheet: Path, outdir: Optional[Path], force: bool) -> None:
         taken -= {p.stem for p in target.glob("*.yaml")} if target.is_dir() else set()
     vehicles = read_sheet(sheet, existing_ids=taken)
     paths = write_records(vehicles, target, force=force)
-    out = _stdout()
+    out = _common.stdout_console()
     for v, path in zip(vehicles, paths):
         extra = []
         if v.estimated:
@@ -65,12 +112,11 @@ def _folder(path: str, database: object) -> str:
 def _search(text: str, year: Optional[int]) -> None:
     from rich.table import Table
 
-    from .cli import _fmt, _stdout
-    from .vehicles import load_database
+    from ..vehicles import load_database
 
     db = load_database()
     found = db.search(text, year)
-    out = _stdout()
+    out = _common.stdout_console()
     what = repr(text) + (f" for model year {year}" if year is not None else "")
     if not found:
         out.print(f"no vehicle matches {what} ({len(db.ids())} records searched"
@@ -82,13 +128,15 @@ def _search(text: str, year: Optional[int]) -> None:
         table.add_column(col, justify="right" if "(" in col else "left", no_wrap=col == "id")
     for r in found:
         years = "" if r.years is None else (str(r.years[0]) if r.years[0] == r.years[1] else f"{r.years[0]}-{r.years[1]}")
-        table.add_row(r.id, r.name, years, _fmt(r.si("mass"), 0), _fmt(r.si("wheelbase")),
-                      _fmt(r.si("length")), _folder(r.path, db.directory))
+        table.add_row(r.id, r.name, years, _common.fmt(r.si("mass"), 0), _common.fmt(r.si("wheelbase")),
+                      _common.fmt(r.si("length")), _folder(r.path, db.directory))
     out.print(table)
 
 
 def register(vehicles_app: typer.Typer) -> None:
-    """Add ``import`` and ``search`` to the ``vehicles`` sub-app."""
+    """Add ``list``, ``show``, ``import`` and ``search`` to the ``vehicles`` sub-app."""
+    vehicles_app.command("list")(vehicles_list)
+    vehicles_app.command("show")(vehicles_show)
 
     @vehicles_app.command("import")
     def vehicles_import(
@@ -97,9 +145,7 @@ def register(vehicles_app: typer.Typer) -> None:
         force: bool = typer.Option(False, "--force", help="Replace records of the same id in the output folder."),
     ) -> None:
         """Import vehicles from a specification sheet (CSV, units in the header)."""
-        from .cli import _guarded
-
-        _guarded(_import)(sheet, outdir, force)
+        _common.guarded(_import)(sheet, outdir, force)
 
     @vehicles_app.command("search")
     def vehicles_search(
@@ -107,6 +153,4 @@ def register(vehicles_app: typer.Typer) -> None:
         year: Optional[int] = typer.Option(None, "--year", help="Model year the record must cover."),
     ) -> None:
         """Find vehicles by make, model and year (database and user folders)."""
-        from .cli import _guarded
-
-        _guarded(_search)(text, year)
+        _common.guarded(_search)(text, year)

@@ -17,6 +17,8 @@ import sys
 
 import typer
 
+from . import _common
+
 __all__ = ["parse_profile", "register"]
 
 _PROFILE = re.compile(r"^\s*((?:[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?[\s,;]*)+?)\s*([A-Za-z].*)?$")
@@ -24,8 +26,8 @@ _PROFILE = re.compile(r"^\s*((?:[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?[\s
 
 def parse_profile(text: str) -> list[float]:
     """``"10, 14, 18, 26, 31, 38 cm"`` → six depths in m (one unit for all; bare: m)."""
-    from .errors import UnitError
-    from .units import to_si
+    from ..errors import UnitError
+    from ..units import to_si
 
     m = _PROFILE.match(text or "")
     if m is None:
@@ -41,8 +43,8 @@ def parse_profile(text: str) -> list[float]:
 
 
 def _value(option: str, text: str, kind: str) -> float:
-    from .errors import UnitError
-    from .units import to_si
+    from ..errors import UnitError
+    from ..units import to_si
 
     raw: float | str = float(text) if re.fullmatch(r"\s*[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?\s*", text) else text
     try:
@@ -52,8 +54,8 @@ def _value(option: str, text: str, kind: str) -> float:
 
 
 def _run(crush: str, width: str, a: str, b: str, pdof: str | None, mass: str | None, as_json: bool) -> None:
-    from .crush import Stiffness, crush_energy
-    from .errors import UnitError
+    from ..crush import Stiffness, crush_energy
+    from ..errors import UnitError
 
     depths = parse_profile(crush)
     values = {"width": _value("--width", width, "length"), "a": _value("--a", a, "crush_stiffness_a"),
@@ -97,6 +99,4 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print JSON (SI values)."),
     ) -> None:
         """CRASH3 crush energy of a six-point damage profile (for evidence.energy)."""
-        from .cli import _guarded
-
-        _guarded(_run)(crush, width, a, b, pdof, mass, as_json)
+        _common.guarded(_run)(crush, width, a, b, pdof, mass, as_json)

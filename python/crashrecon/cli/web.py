@@ -9,16 +9,17 @@ from typing import Optional
 
 import typer
 
+from . import _common
+
 __all__ = ["register"]
 
 
 def register(app: typer.Typer) -> None:
     """Add the ``serve`` command to the ``crashrecon`` app."""
-    from .cli import _guarded
-    from .errors import CrashreconError
+    from ..errors import CrashreconError
 
     @app.command()
-    @_guarded
+    @_common.guarded
     def serve(
         case_path: Optional[Path] = typer.Argument(
             None, metavar="CASE|FOLDER",
@@ -34,8 +35,8 @@ def register(app: typer.Typer) -> None:
             help="Connections (and worker threads) served at once (default 32, LIMITS['connections']); one more is answered 503."),
     ) -> None:
         """Serve the web workspace: edit a case on a scaled scene and see it re-simulate live."""
-        from .web import make_server
-        from .web.workspace import Workspace, WorkspaceError
+        from ..web import make_server
+        from ..web.workspace import Workspace, WorkspaceError
 
         folder = case_path if case_path is not None and case_path.is_dir() else None
         if folder is not None and workspace is None:

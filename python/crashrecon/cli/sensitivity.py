@@ -9,6 +9,8 @@ from typing import Any, Optional
 
 import typer
 
+from . import _common
+
 __all__ = ["register"]
 
 _SCHEDULER_HELP = "Run on a Dask distributed scheduler at this address (tcp://HOST:PORT)."
@@ -45,8 +47,8 @@ def _progress_display(enabled: bool):
 
 def _runner(scheduler: Optional[str], dask_local: Optional[int], threads: Optional[int], chunk_size: Optional[int],
             store: Optional[Path], progress: Any, max_failures: Optional[float] = None):
-    from .errors import CrashreconError
-    from .sensitivity.execution import MAX_FAILURE_FRACTION, ExecutionConfig, Runner
+    from ..errors import CrashreconError
+    from ..sensitivity.execution import MAX_FAILURE_FRACTION, ExecutionConfig, Runner
 
     if scheduler is not None and dask_local is not None:
         raise CrashreconError("give either --scheduler or --dask-local, not both")
@@ -97,7 +99,7 @@ def _chunk_failures_exit_1(fn):
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
-        from .sensitivity.execution import ChunkFailure
+        from ..sensitivity.execution import ChunkFailure
 
         try:
             return fn(*args, **kwargs)
@@ -121,10 +123,8 @@ def _execution_lines(stats: Any) -> list[str]:
 
 def register(app: typer.Typer) -> None:
     """Add the ``sensitivity`` and ``uncertainty`` commands to the ``crashrecon`` app."""
-    from .cli import _guarded
-
     @app.command()
-    @_guarded
+    @_common.guarded
     @_chunk_failures_exit_1
     def sensitivity(
         case_paths: list[Path] = typer.Argument(..., metavar="CASE...", help="Case files (YAML or JSON)."),
@@ -146,26 +146,26 @@ def register(app: typer.Typer) -> None:
         max_failures: float = typer.Option(0.01, "--max-failures", min=0.0, max=1.0, help=_MAX_FAILURES_HELP),
     ) -> None:
         """Sensitivity of a reconstruction to its inputs: study B's OAT study, Morris or Sobol."""
-        from . import engine
-        from .case import load_case
-        from .errors import CrashreconError
-        from .sensitivity import report
-        from .sensitivity.global_ import run_global
-        from .sensitivity.oat import run_oat
-        from .sensitivity.study import load_study, prepare_case, study_parameters
+        from .. import engine
+        from ..case import load_case
+        from ..errors import CrashreconError
+        from ..sensitivity import report
+        from ..sensitivity.global_ import run_global
+        from ..sensitivity.oat import run_oat
+        from ..sensitivity.study import load_study, prepare_case, study_parameters
 
         if method not in ("oat", "morris", "sobol"):
             raise CrashreconError(f"--method must be oat, morris or sobol, got '{method}'")
         study = load_study(study_path)
         if only:
             keys = [k.strip() for k in only.split(",") if k.strip()]
-            from .sensitivity.parameters import STUDY_B_KEYS
+            from ..sensitivity.parameters import STUDY_B_KEYS
 
             bad = [k for k in keys if k not in STUDY_B_KEYS]
             if bad:
                 raise CrashreconError(f"--only: unknown parameter(s) {', '.join(bad)} (known: {', '.join(STUDY_B_KEYS)})")
             study.only = keys
-        from .output.atomic import atomic_directory, check_replaceable, relocated
+        from ..output.atomic import atomic_directory, check_replaceable, relocated
 
         target = outdir if outdir is not None else Path(f"sensitivity-{method}")
         check_replaceable(target, STUDY_OUTPUTS)
@@ -211,7 +211,7 @@ def register(app: typer.Typer) -> None:
         _say(f"written: {written['summary']} and {len(written) - 1} more files in {target}")
 
     @app.command()
-    @_guarded
+    @_common.guarded
     @_chunk_failures_exit_1
     def uncertainty(
         case_path: Path = typer.Argument(..., metavar="CASE", help="Case file (YAML or JSON)."),
@@ -233,12 +233,12 @@ def register(app: typer.Typer) -> None:
         """Monte Carlo of a case's outputs and the evidence-conditioned range of its impact speeds."""
         import json
 
-        from . import engine
-        from .case import case_hash, load_case
-        from .errors import CrashreconError
-        from .sensitivity import report
-        from .sensitivity.study import load_study, prepare_case
-        from .sensitivity.uncertainty import (
+        from .. import engine
+        from ..case import case_hash, load_case
+        from ..errors import CrashreconError
+        from ..sensitivity import report
+        from ..sensitivity.study import load_study, prepare_case
+        from ..sensitivity.uncertainty import (
             resolve_inputs,
             run_monte_carlo,
             run_posterior,
@@ -253,7 +253,7 @@ def register(app: typer.Typer) -> None:
                 calib = json.loads(calibration.read_text(encoding="utf-8"))
             except (OSError, ValueError) as exc:
                 raise CrashreconError(f"cannot read {calibration}: {exc}") from None
-        from .output.atomic import atomic_directory, check_replaceable, relocated
+        from ..output.atomic import atomic_directory, check_replaceable, relocated
 
         case = load_case(case_path)
         target = outdir if outdir is not None else Path(f"{case_path.stem}-uncertainty")

@@ -20,14 +20,16 @@ from typing import Any, Optional
 
 import typer
 
+from . import _common
+
 __all__ = ["register"]
 
 _BARE = re.compile(r"\s*[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?\s*")
 
 
 def _value(option: str, text: str, kind: str) -> float:
-    from .errors import UnitError
-    from .units import to_si
+    from ..errors import UnitError
+    from ..units import to_si
 
     raw: float | str = float(text) if _BARE.fullmatch(text) else text
     try:
@@ -37,7 +39,7 @@ def _value(option: str, text: str, kind: str) -> float:
 
 
 def _values(option: str, text: str, kind: str, count: tuple[int, ...]) -> list[float]:
-    from .errors import UnitError
+    from ..errors import UnitError
 
     parts = [p for p in re.split(r"\s*[,;]\s*", text.strip()) if p]
     if len(parts) not in count:
@@ -47,7 +49,7 @@ def _values(option: str, text: str, kind: str, count: tuple[int, ...]) -> list[f
 
 
 def _vehicle_index(case: Any, ref: str, option: str) -> int:
-    from .errors import CrashreconError
+    from ..errors import CrashreconError
 
     names = [case.vehicle_name(i) for i in range(len(case.vehicles))]
     if ref.strip().isdigit() and int(ref) < len(names):
@@ -58,8 +60,8 @@ def _vehicle_index(case: Any, ref: str, option: str) -> int:
 
 
 def _prt(text: str):
-    from .avoidance import PRT_PRESETS, fixed_prt, uniform_prt
-    from .errors import UnitError
+    from ..avoidance import PRT_PRESETS, fixed_prt, uniform_prt
+    from ..errors import UnitError
 
     if text in PRT_PRESETS:
         return PRT_PRESETS[text]
@@ -80,14 +82,13 @@ def _run(case_path: Path, outdir: Optional[Path], samples: int, seed: int, vehic
          hazard_point: Optional[str], hazard_time: Optional[str], hazard_distance: Optional[str],
          sight_line: Optional[str], crossed_by: Optional[str], distance_tolerance: Optional[str],
          speed_limit: Optional[str], prt: Optional[str], friction: Optional[str], speed_sd: Optional[str]) -> None:
-    from .avoidance import DEFAULT_PRT, PRT_PRESETS, Hazard, analyse, write_outputs
-    from .cli import _load, _run_engine, _stdout
-    from .errors import CrashreconError, UnitError
+    from ..avoidance import DEFAULT_PRT, PRT_PRESETS, Hazard, analyse, write_outputs
+    from ..errors import CrashreconError, UnitError
 
     if not 1 <= samples <= 10_000_000:
         raise UnitError(f"--samples: must be 1 … 10000000, got {samples}")
     started = time.perf_counter()
-    case = _load(case_path)
+    case = _common.load_case_file(case_path)
     section = getattr(case, "avoidance", None)
     # the case's avoidance section, then the options over it
     given = [o for o in (hazard_point, hazard_time, hazard_distance, sight_line) if o is not None]
@@ -139,14 +140,14 @@ def _run(case_path: Path, outdir: Optional[Path], samples: int, seed: int, vehic
     sd = _value("--speed-sd", speed_sd, "speed") if speed_sd else (section.speed_sd if section is not None else 0.0)
     if sd < 0:
         raise UnitError("--speed-sd: must be >= 0")
-    _, result = _run_engine(case)
+    _, result = _common.run_engine(case)
     t_sim = time.perf_counter() - started
     r = analyse(case, result, vehicle=index, hazard=hazard, prt=prt_model, friction=mu_pair, speed_limit=limit,
                 speed_sd=sd, samples=samples, seed=seed)
     t_mc = time.perf_counter() - started - t_sim
     target = outdir if outdir is not None else Path(f"{case_path.stem}-avoidance")
     paths = write_outputs(r, target)
-    out = _stdout()
+    out = _common.stdout_console()
     out.print(f"{r.names[index]}: hazard perceptible {r.t_impact - r.t_perception:.2f} s and {r.d_perception:.1f} m before "
               f"the impact, at {r.v_perception * 3.6:.1f} km/h ({r.hazard.describe()})")
     out.print(f"perception–reaction time: {prt_model.name} ({prt_model.quantile_text()} at 5/50/95 %)")
@@ -186,7 +187,5 @@ def register(app: typer.Typer) -> None:
         speed_sd: Optional[str] = typer.Option(None, "--speed-sd", help='Standard deviation of the speed at perception, e.g. "2 km/h".'),
     ) -> None:
         """Time–distance and avoidance analysis: would braking at perception + reaction have avoided the impact?"""
-        from .cli import _guarded
-
-        _guarded(_run)(case_path, outdir, samples, seed, vehicle, hazard_point, hazard_time, hazard_distance, sight_line,
+        _common.guarded(_run)(case_path, outdir, samples, seed, vehicle, hazard_point, hazard_time, hazard_distance, sight_line,
                        crossed_by, distance_tolerance, speed_limit, prt, friction, speed_sd)

@@ -1,6 +1,6 @@
 """The ``crashrecon colm`` and ``crashrecon reconstruct`` commands.
 
-Registered on the main ``crashrecon`` app by :func:`register` (called from ``cli.py``). Values given on the command line follow the case-file rule: a bare number is
+Registered on the main ``crashrecon`` app by :func:`register` (called from ``cli/__init__.py``). Values given on the command line follow the case-file rule: a bare number is
 SI (m, kg, m/s, rad), a string carries its unit (``"30 deg"``, ``"50 km/h"``, ``"40 ft"``).
 """
 
@@ -14,7 +14,8 @@ from typing import TYPE_CHECKING, Any, Optional
 
 import typer
 
-from .errors import CaseError, CrashreconError, Problem, UnitError
+from ..errors import CaseError, CrashreconError, Problem, UnitError
+from . import _common
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -33,7 +34,7 @@ def _stdout() -> Console:
 
 def _pair(option: str, text: Optional[str], kind: str, *, required: bool = True) -> tuple[float, float] | None:
     """``"1500 kg,1200 kg"`` → (1500.0, 1200.0) in SI; one value is used for both."""
-    from .units import to_si
+    from ..units import to_si
 
     if text is None:
         if required:
@@ -150,14 +151,14 @@ def colm_command(
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Impact speeds and speed windows from conservation of linear momentum (two vehicles)."""
-    from .colm import ColmInputs, SlideToStop, colm_from_case, solve_colm
+    from ..colm import ColmInputs, SlideToStop, colm_from_case, solve_colm
 
     if not 0 < confidence < 1:
         raise CaseError([Problem("--confidence", f"must be between 0 and 1, got {confidence}")])
     if samples < 0:
         raise CaseError([Problem("--samples", f"must be >= 0, got {samples}")])
     if case_path is not None:
-        from .case import load_case
+        from ..case import load_case
 
         case = load_case(case_path)
         if len(case.vehicles) < 2:
@@ -197,7 +198,7 @@ def colm_command(
         result = solve_colm(inputs, n_samples=samples, seed=seed, confidence=confidence)
         names = ["V1", "V2"]
     if as_json:
-        from .output.resultdoc import to_jsonable
+        from ..output.resultdoc import to_jsonable
 
         sys.stdout.write(json.dumps(to_jsonable(result.as_dict()), indent=2, allow_nan=False) + "\n")
         for w in result.warnings:
@@ -242,9 +243,7 @@ def _print_fit(fit: Any, case: Any) -> None:
         t.add_row(p.name, *(_show(p.path, x) for x in (v,)), f"{_show(p.path, p.lower)} … {_show(p.path, p.upper)}",
                   _show(p.path, p.start))
     out.print(t)
-    from .cli import evidence_table
-
-    out.print(evidence_table(fit.evidence["items"]))
+    out.print(_common.evidence_table(fit.evidence["items"]))
     te = fit.evidence["trajectory_error"]
     if te["delta_T"] is not None:
         out.print(f"trajectory error δ_T = {te['percent']:.2f} % (δ_xy = {_fmt(te['delta_xy'], 4)}, "
@@ -262,7 +261,7 @@ def _print_fit(fit: Any, case: Any) -> None:
 
 def _show(path: str, value: float) -> str:
     """A parameter value in the unit a reader expects (deg for angles, km/h for speeds)."""
-    from .case import parameter_kind
+    from ..case import parameter_kind
 
     try:
         _, kind = parameter_kind(path)
@@ -291,14 +290,14 @@ def reconstruct_command(
     as_json: bool = typer.Option(False, "--json", help="Print reconstruction.json to stdout instead of the tables."),
 ) -> None:
     """Fit a case's free parameters to its evidence (CMA-ES seeded by COLM, then a polish)."""
-    from .case import load_case
-    from .reconstruct import reconstruct
+    from ..case import load_case
+    from ..reconstruct import reconstruct
 
     if polish not in ("least-squares", "nelder-mead", "cma", "none"):
         raise CaseError([Problem("--polish", f"must be least-squares, nelder-mead, cma or none, got '{polish}'")])
     if max_evals < 10:
         raise CaseError([Problem("--max-evals", f"must be >= 10, got {max_evals}")])
-    from .output.atomic import atomic_directory, check_replaceable, relocated
+    from ..output.atomic import atomic_directory, check_replaceable, relocated
 
     case = load_case(case_path)
     from rich.console import Console
@@ -328,10 +327,8 @@ def reconstruct_command(
 
 def register(app: typer.Typer) -> None:
     """Add ``colm`` and ``reconstruct`` to ``app`` (once)."""
-    from .cli import _guarded
-
     names = {c.name for c in app.registered_commands}
     if "colm" not in names:
-        app.command("colm")(_guarded(colm_command))
+        app.command("colm")(_common.guarded(colm_command))
     if "reconstruct" not in names:
-        app.command("reconstruct")(_guarded(reconstruct_command))
+        app.command("reconstruct")(_common.guarded(reconstruct_command))

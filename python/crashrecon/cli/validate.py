@@ -16,6 +16,8 @@ from pathlib import Path
 
 import typer
 
+from . import _common
+
 __all__ = ["EXIT_REGRESSION", "register"]
 
 #: Exit code when ``--check`` finds a tracked figure worse than committed.
@@ -31,11 +33,11 @@ def _say(message: str) -> None:
 
 
 def _ricsac(outdir: Path, quick: bool, check: Path | None) -> None:
-    from .validation.report import write_report
-    from .validation.run import TOLERANCE_PP, run_ricsac
-    from .validation.tracking import committed_report, regressions
+    from ..validation.report import write_report
+    from ..validation.run import TOLERANCE_PP, run_ricsac
+    from ..validation.tracking import committed_report, regressions
 
-    from .output.atomic import atomic_directory, check_replaceable, relocated
+    from ..output.atomic import atomic_directory, check_replaceable, relocated
 
     committed = committed_report(check) if check is not None else None
     check_replaceable(outdir, VALIDATION_OUTPUTS)
@@ -56,7 +58,7 @@ def _ricsac(outdir: Path, quick: bool, check: Path | None) -> None:
 
 
 def _iihs(outdir: Path) -> None:
-    from .validation.iihs import run_iihs, write_iihs_report
+    from ..validation.iihs import run_iihs, write_iihs_report
 
     report = run_iihs(progress=_say)
     paths = write_iihs_report(report, outdir)
@@ -78,17 +80,13 @@ def register(app: typer.Typer) -> None:
         check: Path | None = typer.Option(None, "--check", help="Committed ricsac.json: exit 3 if a tracked error got worse."),
     ) -> None:
         """Run the RICSAC validation tables (docs/validation/ricsac.md)."""
-        from .cli import _guarded
-
-        _guarded(_ricsac)(outdir, quick, check)
+        _common.guarded(_ricsac)(outdir, quick, check)
 
     @validate_app.command("iihs")
     def iihs(
         outdir: Path = typer.Option(Path("docs/validation"), "-o", "--output", help="Output directory for iihs.md and iihs.json."),
     ) -> None:
         """Run the IIHS small-overlap validation (docs/validation/iihs.md): Brach's worked sideswipe and the blind barrier tests."""
-        from .cli import _guarded
-
-        _guarded(_iihs)(outdir)
+        _common.guarded(_iihs)(outdir)
 
     app.add_typer(validate_app, name="validate")

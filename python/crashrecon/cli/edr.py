@@ -16,6 +16,8 @@ from typing import Any, Optional
 
 import typer
 
+from . import _common
+
 __all__ = ["plot_record", "register", "summary_rows"]
 
 # SI → the unit the summary and the plot show, per kind
@@ -36,7 +38,7 @@ def summary_rows(record: Any) -> list[dict[str, Any]]:
     """One row per channel: table, channel, samples, min, max, display unit, resolution, accuracy."""
     import numpy as np
 
-    from .edr import PRE_CRASH_CHANNELS, PULSE_CHANNELS
+    from ..edr import PRE_CRASH_CHANNELS, PULSE_CHANNELS
 
     rows = []
     for table, defs in (("pre_crash", PRE_CRASH_CHANNELS), ("crash_pulse", PULSE_CHANNELS)):
@@ -63,8 +65,8 @@ def plot_record(record: Any, path: Path) -> Path:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from .edr import PRE_CRASH_CHANNELS
-    from .output.atomic import atomic_open
+    from ..edr import PRE_CRASH_CHANNELS
+    from ..output.atomic import atomic_open
 
     pre = record.pre_crash
     panels: list[tuple[str, np.ndarray, np.ndarray, str, bool]] = []
@@ -114,9 +116,8 @@ def _fmt(x: Any, digits: int = 2) -> str:
 def _check(file: Path, output: Optional[Path], as_json: bool) -> None:
     from rich.table import Table
 
-    from .cli import _stdout
-    from .edr import load_edr
-    from .errors import CrashreconError
+    from ..edr import load_edr
+    from ..errors import CrashreconError
 
     if output is not None and output.suffix.lower() != ".png":
         raise CrashreconError(f"-o/--output: expected a .png file name, got '{output}'")
@@ -131,7 +132,7 @@ def _check(file: Path, output: Optional[Path], as_json: bool) -> None:
                "plot": str(output) if output else None}
         sys.stdout.write(json.dumps(doc, indent=2, ensure_ascii=False) + "\n")
         return
-    out = _stdout()
+    out = _common.stdout_console()
     recorder = " ".join(x for x in (h.recorder.make, h.recorder.model, h.recorder.module and f"({h.recorder.module})") if x)
     out.print(f"ok: {file}: {h.format}, recorder {recorder}, trigger {h.trigger.kind}")
     if record.synthetic:
@@ -174,6 +175,4 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON (display units)."),
     ) -> None:
         """Validate an EDR record, print its channels and optionally plot them."""
-        from .cli import _guarded
-
-        _guarded(_check)(file, output, as_json)
+        _common.guarded(_check)(file, output, as_json)
