@@ -52,6 +52,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .engine import G  # the core's gravity, m/s²
+from .optimize import minimize
 
 __all__ = [
     "G",
@@ -833,8 +834,6 @@ def departure_fits(
         # search (CMA-ES, restarts, Nelder-Mead polish) run, and the better result is kept.
         opt = rest_pose_least_squares(residuals, lower, upper, start, max_evals=LEAST_SQUARES_EVALS)
         if opt.f > DEPARTURE_TARGET:
-            from .reconstruct.optimizer import minimize
-
             searched = minimize(objective, np.array(lower), np.array(upper), np.array(start), stds=np.array(stds),
                                 seed=seed + 7919 * m, max_evals=max_evals, restarts=1, target=DEPARTURE_TARGET,
                                 polish="nelder-mead", polish_evals=150)

@@ -16,7 +16,7 @@ from crashrecon.compile import compile_case
 from crashrecon.evidence import compare_evidence
 from crashrecon.reconstruct import reconstruct, resolve_free
 from crashrecon.reconstruct.objective import Objective
-from crashrecon.reconstruct.optimizer import minimize, race
+from crashrecon.optimize import minimize, race
 from crashrecon.reconstruct.synthetic import make_case, overlap_centroid
 
 MU_ROAD = 0.8
@@ -57,7 +57,7 @@ def test_searches_on_threads_give_the_same_results_as_alone():
     """Searches running at once in one process (Dask's threaded workers, the web server, a
     pool over tests) must not change each other's results. cma's own seeding draws from
     numpy's global generator, which two such searches would share; each CMA-ES run has a
-    private generator instead (``optimizer._cma_run``)."""
+    private generator instead (``optimize._cma_run``)."""
     import time
     from concurrent.futures import ThreadPoolExecutor
 

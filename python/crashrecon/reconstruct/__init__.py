@@ -24,7 +24,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .objective import FreeParameter, Objective, get_spec_path, set_spec_path, spec_case
-from .optimizer import FAILED, OptimizeResult, RaceResult, TracePoint, minimize, race
+from ..optimize import FAILED, OptimizeResult, RaceResult, TracePoint, minimize, race
 
 __all__ = ["FreeParameter", "ReconstructionResult", "objective_of", "reconstruct", "resolve_free"]
 
@@ -443,7 +443,7 @@ def reconstruct(
     evidence (RMS of the terms above one tolerance) after ``max_evals``, further restarts
     run up to ``extend × max_evals`` simulations (1: never).
     ``progress``: show a rich progress bar on stderr, or a callable receiving each
-    :class:`~crashrecon.reconstruct.optimizer.TracePoint`.
+    :class:`~crashrecon.optimize.TracePoint`.
     ``cancel``: a :class:`~crashrecon.engine.CancelToken` passed to every engine call (the
     momentum seed's too); once it is cancelled the running call stops within a few hundred
     steps and :class:`~crashrecon.engine.Cancelled` is raised. A fit that is not cancelled

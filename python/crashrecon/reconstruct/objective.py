@@ -25,7 +25,7 @@ rest poses in the fast path, from the same formulas on ``engine.batch`` summarie
     J = ( Σ δ_xy² + Σ δ_ψ² + Σ e_i² + Σ prior² ) / (number of terms)
 
 so that with pose evidence only, J = δ_T². Samples whose model is invalid or whose
-simulation fails get :data:`~crashrecon.reconstruct.optimizer.FAILED`.
+simulation fails get :data:`~crashrecon.optimize.FAILED`.
 
 Evaluation: with only rest evidence (and energy evidence of whole impacts, from the
 summaries' dissipated energy) a whole population is one ``engine.batch`` call;
@@ -47,7 +47,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from ..evidence import DPSI_MIN, S_MIN, compare_evidence, wrap_angle
-from .optimizer import FAILED
+from ..optimize import FAILED
 
 __all__ = ["FreeParameter", "Objective", "UNEVALUATED", "set_spec_path", "get_spec_path"]
 

@@ -125,7 +125,7 @@ class BlindSettings:
     threads: int | None = None
     #: Searches run at once on threads (the starts of a blind fit, the fits of 3a, the points
     #: of a profile). The results do not depend on it: each search draws from its own seeded
-    #: generators (``reconstruct/optimizer.py``); it only fills the cores while one search's
+    #: generators (``optimize.py``); it only fills the cores while one search's
     #: Python side runs between simulation batches.
     parallel_searches: int = 2
 

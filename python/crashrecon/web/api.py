@@ -223,7 +223,7 @@ class Api:
             import cma  # noqa: F401
 
             from .. import colm, plausibility  # noqa: F401
-            from ..reconstruct import optimizer  # noqa: F401
+            from .. import optimize, reconstruct  # noqa: F401
         except Exception:
             pass
 
