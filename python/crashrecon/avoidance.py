@@ -33,7 +33,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from .colm import G
+from .engine import G  # the core's gravity, m/s²
 from .errors import CrashreconError
 
 __all__ = [

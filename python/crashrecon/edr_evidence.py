@@ -370,7 +370,7 @@ def posterior_loglike(terms: list[EdrTerms], spec: Mapping[str, Any], paths: lis
     from concurrent.futures import ThreadPoolExecutor
 
     from . import engine
-    from .reconstruct.objective import set_spec_path
+    from .spec_paths import set_spec_path
 
     values = np.atleast_2d(np.asarray(values, dtype=float))
     if not terms or len(values) == 0:

@@ -130,7 +130,7 @@ def twin_evidence(test: RicsacTest, settings: Settings, values: dict[str, float]
     where the simulated path passes closest to it. With the key ``impacts``: what the
     impulses of that simulation did (count; the secondary impulse that dissipated the most;
     the sustained contacts, each with its span and work)."""
-    from ..reconstruct.objective import set_spec_path
+    from ..spec_paths import set_spec_path
 
     f = settings.forward
     layout = trajectory_layout(test)
