@@ -9,6 +9,10 @@ step() { printf '\n== %s\n' "$*"; }
 step "install (pip, builds crashrecon._core with maturin)"
 python3 -m pip install --quiet -e ".[test,parquet]" || exit 1
 
+step "import layers (lint-imports: the contracts in pyproject.toml)"
+# a back-arrow (a lower layer importing a higher one) fails the build before any test runs
+lint-imports || exit 1
+
 # the browser tests drive Debian's chromium (no browser download); install it if we can
 if [ ! -x /usr/bin/chromium ] && [ "$(id -u)" = 0 ] && command -v apt-get > /dev/null; then
   step "install chromium for the browser tests"
