@@ -25,7 +25,7 @@ rest poses in the fast path, from the same formulas on ``engine.batch`` summarie
     J = ( Σ δ_xy² + Σ δ_ψ² + Σ e_i² + Σ prior² ) / (number of terms)
 
 so that with pose evidence only, J = δ_T². Samples whose model is invalid or whose
-simulation fails get :data:`~crashrecon.reconstruct.optimizer.FAILED`.
+simulation fails get :data:`~crashrecon.optimize.FAILED`.
 
 Evaluation: with only rest evidence (and energy evidence of whole impacts, from the
 summaries' dissipated energy) a whole population is one ``engine.batch`` call;
@@ -47,62 +47,13 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from ..evidence import DPSI_MIN, S_MIN, compare_evidence, wrap_angle
-from .optimizer import FAILED
+from ..optimize import FAILED
+from ..spec_paths import get_spec_path, set_spec_path
 
 __all__ = ["FreeParameter", "Objective", "UNEVALUATED", "set_spec_path", "get_spec_path"]
 
 #: An evidence item the simulation cannot evaluate counts as this many tolerances.
 UNEVALUATED = 10.0
-
-_TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
-
-
-def _tokens(path: str) -> list[str | int]:
-    out: list[str | int] = []
-    pos = 0
-    while pos < len(path):
-        m = _TOKEN.match(path, pos)
-        if m is None:
-            raise ValueError(f"cannot read the parameter path {path!r} at {path[pos:]!r}")
-        out.append(m.group(1) if m.group(1) is not None else int(m.group(2)))
-        pos = m.end()
-    return out
-
-
-def get_spec_path(spec: Mapping[str, Any], path: str) -> Any:
-    """The value at a dotted path (``vehicles[0].initial.speed``) of a spec, or None."""
-    cur: Any = spec
-    for tok in _tokens(path):
-        if isinstance(tok, int):
-            if not isinstance(cur, list) or tok >= len(cur):
-                return None
-            cur = cur[tok]
-        else:
-            if not isinstance(cur, Mapping) or tok not in cur:
-                return None
-            cur = cur[tok]
-    return cur
-
-
-def set_spec_path(spec: dict[str, Any], path: str, value: float) -> None:
-    """Set the value at a dotted path, creating missing object keys (as ``engine.batch``)."""
-    toks = _tokens(path)
-    cur: Any = spec
-    for k, tok in enumerate(toks):
-        last = k == len(toks) - 1
-        if isinstance(tok, int):
-            if last:
-                cur[tok] = float(value)
-            else:
-                cur = cur[tok]
-        else:
-            if last:
-                cur[tok] = float(value)
-            else:
-                if cur.get(tok) is None:
-                    cur[tok] = {}
-                cur = cur[tok]
-
 
 @dataclass
 class FreeParameter:
