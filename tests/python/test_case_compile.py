@@ -142,9 +142,9 @@ def test_compiled_spec_matches_the_core_contract():
     spec = compiled()
     check(spec, "ScenarioSpec", "spec")
     # every field is written out, defaults included
-    assert set(spec) == set(STRUCTS["ScenarioSpec"])
+    assert set(spec) == written("ScenarioSpec")
     for v in spec["vehicles"]:
-        assert set(v) == set(STRUCTS["VehicleSpec"])
+        assert set(v) == written("VehicleSpec")
         assert set(v["initial"]) == set(STRUCTS["InitialStateSpec"])
         assert set(v["inputs"]) == set(STRUCTS["InputsSpec"])
     assert set(spec["options"]) == set(STRUCTS["OptionsSpec"])

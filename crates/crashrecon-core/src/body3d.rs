@@ -1,5 +1,5 @@
-//! The 6-DOF rigid body of the 3D vehicle model — **not wired in**: no case selects the 3D
-//! model yet and the step never calls this module (design: `docs/vehicle-3d.md`).
+//! The 6-DOF rigid body of the 3D vehicle model (`vehicle3d.rs`; design:
+//! `docs/vehicle-3d.md`).
 //!
 //! State: CG position X_w, orientation q (unit quaternion, body → world), CG velocity V_w
 //! and the angular momentum about the CG in the world frame L_w = R I_b ω_b (constant without
@@ -9,7 +9,7 @@
 //!
 //! Step of length dt with the world force F_w and torque M_w about the CG, constant over
 //! the step:
-//!   V' = V + F_w/m dt,          X' = X + ½(V + V') dt          (exact for constant force),
+//!   V' = V + F_w/m dt,          X' = X + V' dt                 (semi-implicit Euler),
 //!   L' = L + M_w dt,            ω_b(q) = I_b⁻¹ Rᵀ(q) L',
 //!   q_½ = q ⊗ exp(¼ ω_b(q) dt), q' = q ⊗ exp(½ ω_b(q_½) dt)    (midpoint on the rotation),
 //! with exp(v) = (cos|v|, sin|v| v/|v|) the quaternion of the rotation by 2|v| about v, and q'
@@ -54,6 +54,12 @@ impl Vec3 {
     #[inline]
     pub fn norm(self) -> f64 {
         self.dot(self).sqrt()
+    }
+
+    /// All components finite.
+    #[inline]
+    pub fn is_finite(self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
 
     /// Component-wise product (a diagonal matrix times a vector).
@@ -215,9 +221,11 @@ impl RigidBody {
 
     /// Advance by dt under the world force `force_w` and torque `torque_w` about the CG.
     pub fn step(&mut self, mp: &MassProperties, force_w: Vec3, torque_w: Vec3, dt: f64) {
-        // V' = V + F/m dt, X' = X + ½(V + V') dt
+        // V' = V + F/m dt, X' = X + V' dt: semi-implicit (symplectic) Euler, whose energy
+        // stays bounded on the suspension's springs (the trapezoid X' = X + ½(V + V') dt
+        // with forces of the old state grows an undamped oscillation by ½ω²dt² per step)
         let v_new = self.velocity_w + force_w * (dt / mp.mass);
-        self.position_w += (self.velocity_w + v_new) * (0.5 * dt);
+        self.position_w += v_new * dt;
         self.velocity_w = v_new;
         // L' = L + M dt
         self.momentum_w += torque_w * dt;
@@ -250,14 +258,18 @@ mod tests {
     }
 
     #[test]
-    fn free_fall_matches_half_g_t_squared() {
+    fn free_fall_follows_the_semi_implicit_scheme_and_converges_to_half_g_t_squared() {
         let mp = sedan();
         let mut b = at_rest();
         let g = Vec3::new(0.0, 0.0, -9.81 * mp.mass);
+        let dt = 0.002;
         for _ in 0..500 {
-            b.step(&mp, g, Vec3::ZERO, 0.002);
+            b.step(&mp, g, Vec3::ZERO, dt);
         }
-        assert!((b.position_w.z + 0.5 * 9.81 * 1.0).abs() < 1e-9, "{:?}", b.position_w);
+        // the scheme's exact discrete solution: z_n = −g dt² n(n+1)/2, i.e. ½ g t² + ½ g t dt
+        let n = 500.0;
+        assert!((b.position_w.z + 9.81 * dt * dt * n * (n + 1.0) / 2.0).abs() < 1e-9, "{:?}", b.position_w);
+        assert!((b.position_w.z + 0.5 * 9.81).abs() <= 0.5 * 9.81 * dt + 1e-9);
         assert_eq!(b.orientation, Quat::IDENTITY);
     }
 

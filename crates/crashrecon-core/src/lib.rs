@@ -50,6 +50,8 @@ pub mod inputs;
 pub mod driver;
 pub mod steering;
 pub mod body3d;
+pub mod terrain;
+pub mod vehicle3d;
 pub mod tire;
 pub mod loads;
 pub mod collision;

@@ -10,13 +10,15 @@ use crate::driver::SpeedFollower;
 use crate::inputs::{Sequence, VehicleInputs};
 use crate::spec::{
     BrakeModel, DrivenAxle, ImpactModelKind, ImpactSpec, OutlineSpec, Partner, ScenarioSpec, SecondaryPoint,
-    SequenceSpec, StiffnessSpec, TireModelKind, VehicleSpec, DEFAULT_ALPHA_MAX,
+    SequenceSpec, StiffnessSpec, TireModelKind, VehicleModelKind, VehicleSpec, DEFAULT_ALPHA_MAX,
 };
 use crate::stiffness::{
     CrushFace, StiffnessModel, MAX_CONTACT_DURATION_S, MAX_STATIONS, MAX_SUBSTEP_S, MIN_SUBSTEP_S,
 };
 use crate::steering::{Steering, SteeringMap};
 use crate::tire::{TireModel, TmEasy};
+use crate::terrain::Terrain;
+use crate::vehicle3d::{Body3d, Chassis};
 use crate::G;
 
 /// Wheel indices: front-left, front-right, rear-left, rear-right.
@@ -93,6 +95,8 @@ pub struct Vehicle {
     pub initial_yaw_rate: f64,
     /// Driver inputs.
     pub inputs: VehicleInputs,
+    /// The 3D model's properties (`model: 3d`); `None` for the planar model.
+    pub body3d: Option<Box<Body3d>>,
 }
 
 impl Vehicle {
@@ -263,6 +267,8 @@ pub struct Model {
     pub contact: ContactOptions,
     /// Options.
     pub options: Options,
+    /// Terrain under 3D vehicles (the road plane unless the spec gives one).
+    pub terrain: Terrain,
 }
 
 // ---- validation helpers -------------------------------------------------------------------
@@ -485,6 +491,10 @@ impl Model {
         // stable sort keeps the given order for equal times
         impacts.sort_by(|a, b| a.time.total_cmp(&b.time));
 
+        let terrain = match &spec.terrain {
+            Some(t) => Terrain::from_spec("terrain", t)?,
+            None => Terrain::road_plane(road.gravity_w, road.grade_cos),
+        };
         Ok(Model {
             vehicles,
             obstacles,
@@ -492,6 +502,7 @@ impl Model {
             impacts,
             contact,
             options,
+            terrain,
         })
     }
 }
@@ -786,6 +797,26 @@ fn build_vehicle(f: &str, v: &VehicleSpec, road_mu: f64) -> Result<Vehicle, Mode
         }
     };
 
+    // the 3D model
+    let body3d = match (v.model, &v.body3d) {
+        (VehicleModelKind::Planar, Some(_)) => {
+            return Err(ModelError::new(format!("{f}.body3d"), "is only used with model: 3d"));
+        }
+        (VehicleModelKind::Planar, None) => None,
+        (VehicleModelKind::ThreeD, spec3d) => {
+            let chassis = Chassis {
+                mass,
+                yaw_inertia,
+                a,
+                b,
+                cg_height,
+                wheels_b: positions,
+                outline_b: &outline_b,
+            };
+            Some(Box::new(Body3d::new(f, &chassis, &spec3d.clone().unwrap_or_default())?))
+        }
+    };
+
     // inputs
     let inp = &v.inputs;
     let fin = format!("{f}.inputs");
@@ -892,6 +923,7 @@ fn build_vehicle(f: &str, v: &VehicleSpec, road_mu: f64) -> Result<Vehicle, Mode
             drive_force,
             follow_speed,
         },
+        body3d,
     })
 }
 

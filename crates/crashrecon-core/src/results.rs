@@ -271,6 +271,19 @@ pub struct VehicleHistory {
     pub wheel_steer: Vec<[f64; 4]>,
     /// Wheel spin rate Ω (FL, FR, RL, RR), rad/s (TMeasy wheels; 0 for linear tires).
     pub wheel_spin: Vec<[f64; 4]>,
+    /// Roll angle φ (ISO 8855: + right side down), rad (3D vehicles; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub roll: Vec<f64>,
+    /// Pitch angle θ (ISO 8855: + nose down), rad (3D vehicles; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pitch: Vec<f64>,
+    /// CG height z, world, m (3D vehicles; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub heave: Vec<f64>,
+    /// Spring travel from the static position, + compression (FL, FR, RL, RR), m (3D
+    /// vehicles; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub suspension_travel: Vec<[f64; 4]>,
 }
 
 /// Recorded time histories.

@@ -38,14 +38,25 @@ pub struct Simulation<'m> {
 impl<'m> Simulation<'m> {
     /// Start at the model's initial state (t = 0).
     pub fn new(model: &'m Model) -> Self {
+        Self::from_state(model, State::initial(model))
+    }
+
+    /// Start from a given state of this model (a restart, or a perturbed state in a test);
+    /// explicit impacts whose time has passed are not applied again.
+    ///
+    /// # Panics
+    /// If `state` has not one entry per vehicle of `model`.
+    pub fn from_state(model: &'m Model, state: State) -> Self {
         let n = model.vehicles.len();
+        assert_eq!(state.vehicles.len(), n, "one vehicle state per model vehicle");
+        let skip = model.impacts.iter().take_while(|im| im.time < state.time).count();
         let mut sim = Simulation {
             model,
-            state: State::initial(model),
+            state,
             ws: Workspace::new(model),
             pairs: contact::pairs(model),
             scratch: ContactScratch::default(),
-            next_explicit: 0,
+            next_explicit: skip,
             impacts: Vec::new(),
             events: Vec::new(),
             rest_time: vec![None; n],
@@ -64,6 +75,7 @@ impl<'m> Simulation<'m> {
         sim.evaluate();
         sim.record();
         sim.apply_explicit_impacts();
+        step::carry_impulses(model, &mut sim.state);
         sim
     }
 
@@ -125,6 +137,7 @@ impl<'m> Simulation<'m> {
             &mut self.events,
         );
         self.apply_explicit_impacts();
+        step::carry_impulses(m, &mut self.state);
         for rec in &self.impacts[impacts_before..] {
             self.state.vehicles[rec.vehicle].impacted = true;
             if let Partner::Vehicle(j) = rec.partner {
@@ -281,7 +294,8 @@ impl<'m> Simulation<'m> {
             return;
         }
         self.history.time.push(self.state.time);
-        for ((vs, w), h) in self.state.vehicles.iter().zip(&self.ws.vehicles).zip(&mut self.history.vehicles) {
+        let model = self.model;
+        for (((veh, vs), w), h) in model.vehicles.iter().zip(&self.state.vehicles).zip(&self.ws.vehicles).zip(&mut self.history.vehicles) {
             h.x.push(vs.position_w.x);
             h.y.push(vs.position_w.y);
             h.heading.push(vs.heading);
@@ -298,6 +312,14 @@ impl<'m> Simulation<'m> {
             h.steer.push(w.command.steer);
             h.wheel_steer.push(w.wheels.map(|x| x.steer));
             h.wheel_spin.push(vs.spin);
+            // 3D vehicles: the body's roll, pitch, CG height and spring travels
+            if let (Some(b3), Some(s3)) = (&veh.body3d, &vs.body3d) {
+                let (roll, pitch) = b3.roll_pitch(s3);
+                h.roll.push(roll);
+                h.pitch.push(pitch);
+                h.heave.push(s3.body.position_w.z);
+                h.suspension_travel.push(w.w3.travel);
+            }
         }
     }
 

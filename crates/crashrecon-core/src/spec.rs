@@ -29,6 +29,106 @@ pub struct ScenarioSpec {
     /// Integration and stopping options.
     #[serde(default)]
     pub options: OptionsSpec,
+    /// Terrain heights under 3D vehicles (`None`: the road plane, with its grade). Planar
+    /// vehicles ignore it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<TerrainSpec>,
+}
+
+/// Which vehicle model a vehicle uses.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+pub enum VehicleModelKind {
+    /// Planar 4-wheel model with quasi-static loads (`step.rs`, `loads.rs`).
+    #[default]
+    #[serde(rename = "planar")]
+    Planar,
+    /// 6-DOF body on four suspension corners on the terrain (`vehicle3d.rs`).
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
+impl VehicleModelKind {
+    /// The default (planar), left out when writing a spec.
+    pub fn is_default(&self) -> bool {
+        *self == VehicleModelKind::Planar
+    }
+}
+
+/// One axle's suspension of the 3D model, per wheel (`vehicle3d.rs`). `None` values are
+/// estimated as that module documents.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AxleSuspensionSpec {
+    /// Spring rate at the wheel (wheel rate), N/m.
+    #[serde(default)]
+    pub spring_rate: Option<f64>,
+    /// Damping at the wheel, N·s/m.
+    #[serde(default)]
+    pub damping: Option<f64>,
+    /// Tire vertical stiffness, N/m (in series with the spring).
+    #[serde(default)]
+    pub tire_rate: Option<f64>,
+    /// Spring compression from the static position to the bump stop, m.
+    #[serde(default)]
+    pub bump_travel: Option<f64>,
+    /// Bump-stop rate beyond `bump_travel`, N/m.
+    #[serde(default)]
+    pub bump_rate: Option<f64>,
+    /// Anti-roll bar rate at the wheels, N/m (force k (s_left − s_right) on each side).
+    #[serde(default)]
+    pub anti_roll_rate: f64,
+    /// Roll-centre height above the ground at static ride, m: where the corner's forces
+    /// act on the body (0: at the ground).
+    #[serde(default)]
+    pub roll_centre_height: f64,
+}
+
+/// Parameters of the 3D vehicle model (`model: 3d`); every value has an estimate.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Body3dSpec {
+    /// Roll moment of inertia about the CG, kg·m².
+    #[serde(default)]
+    pub roll_inertia: Option<f64>,
+    /// Pitch moment of inertia about the CG, kg·m².
+    #[serde(default)]
+    pub pitch_inertia: Option<f64>,
+    /// Front axle suspension.
+    #[serde(default)]
+    pub front: AxleSuspensionSpec,
+    /// Rear axle suspension.
+    #[serde(default)]
+    pub rear: AxleSuspensionSpec,
+    /// Height of the roof above the ground at static ride, m.
+    #[serde(default)]
+    pub body_height: Option<f64>,
+    /// Height of the floor (underbody) above the ground at static ride, m.
+    #[serde(default)]
+    pub ground_clearance: Option<f64>,
+    /// Friction coefficient of the body sliding on the ground.
+    #[serde(default)]
+    pub body_friction: Option<f64>,
+}
+
+/// Terrain under 3D vehicles.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum TerrainSpec {
+    /// A regular height grid, bilinear between its nodes (`terrain.rs`).
+    Grid(HeightGridSpec),
+}
+
+/// A regular grid of heights: `heights[j][i]` is the height at
+/// (origin_x + i·spacing_x, origin_y + j·spacing_y).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HeightGridSpec {
+    /// World position of node [0][0], m.
+    pub origin: [f64; 2],
+    /// Node spacing along X and Y, m.
+    pub spacing: [f64; 2],
+    /// Heights, rows along Y, each row along X, m.
+    pub heights: Vec<Vec<f64>>,
 }
 
 /// One vehicle: its fixed properties, its initial state and its driver inputs.
@@ -91,6 +191,12 @@ pub struct VehicleSpec {
     /// Driver inputs (sequences).
     #[serde(default)]
     pub inputs: InputsSpec,
+    /// Vehicle model: planar (default) or 3d.
+    #[serde(default, skip_serializing_if = "VehicleModelKind::is_default")]
+    pub model: VehicleModelKind,
+    /// Parameters of the 3D model (used when `model` is 3d).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body3d: Option<Body3dSpec>,
 }
 
 /// Body outline in the body frame.

@@ -4,6 +4,7 @@
 use crate::geometry::Vec2;
 use crate::model::{Model, Vehicle};
 use crate::tire::TireModel;
+use crate::vehicle3d::Body3dState;
 
 /// State of one vehicle.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +32,8 @@ pub struct VehicleState {
     pub tire_force: [[f64; 2]; 4],
     /// Has taken an impulse (a speed-following driver disengages at the first).
     pub impacted: bool,
+    /// The 3D body (`model: 3d`); the planar fields above are its footprint.
+    pub body3d: Option<Body3dState>,
 }
 
 impl VehicleState {
@@ -48,6 +51,10 @@ impl VehicleState {
             && self.yaw_rate.is_finite()
             && self.accel_b.is_finite()
             && self.distance.is_finite()
+            && self.body3d.as_ref().is_none_or(|b| {
+                let r = &b.body;
+                r.position_w.is_finite() && r.velocity_w.is_finite() && r.momentum_w.is_finite() && r.orientation.norm().is_finite()
+            })
     }
 }
 
@@ -80,6 +87,9 @@ impl State {
                     spin: initial_spin(v),
                     tire_force: [[0.0; 2]; 4],
                     impacted: false,
+                    body3d: v.body3d.as_ref().map(|b| {
+                        b.initial_state(&model.terrain, v.initial_position_w, v.initial_heading, v.initial_velocity_w, v.initial_yaw_rate)
+                    }),
                 })
                 .collect(),
         }

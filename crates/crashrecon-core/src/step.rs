@@ -21,11 +21,12 @@ use crate::driver::{self, FollowInput};
 use crate::geometry::Vec2;
 use crate::inputs::DriverCommand;
 use crate::loads;
-use crate::model::Model;
-use crate::state::State;
+use crate::model::{Model, Vehicle};
+use crate::state::{State, VehicleState};
 use crate::tire::tmeasy::{self, SpinDrive, TmEasyInput};
 use crate::tire::{self, TireForce, TireInput, TireModel};
 use crate::spec::SequenceAxis;
+use crate::vehicle3d::{self, Work3d};
 use crate::G;
 
 /// Per-wheel derived values of the current step.
@@ -58,6 +59,8 @@ pub struct VehicleWork {
     pub force_b: Vec2,
     /// Yaw moment of tire forces about the CG, N·m.
     pub moment: f64,
+    /// 3D model values (`vehicle3d.rs`; unused by planar vehicles).
+    pub w3: Work3d,
 }
 
 /// Derived per-step values (no state).
@@ -117,6 +120,10 @@ pub fn kinematics(_model: &Model, state: &State, ws: &mut Workspace) {
 /// Wheel loads: quasi-static loads from the previous step's accelerations.
 pub fn wheel_loads(model: &Model, state: &State, ws: &mut Workspace) {
     for ((veh, vs), w) in model.vehicles.iter().zip(&state.vehicles).zip(&mut ws.vehicles) {
+        if let Some(b3) = &veh.body3d {
+            vehicle3d::stage_wheel_loads(model, b3, vs, w);
+            continue;
+        }
         let loads = loads::wheel_loads(veh, vs.accel_b, model.road.grade_cos);
         for (wheel, load) in w.wheels.iter_mut().zip(loads) {
             wheel.load = load;
@@ -130,6 +137,10 @@ pub fn tire_forces(model: &Model, state: &State, ws: &mut Workspace) {
     let zones = !model.road.zones.is_empty();
     let gain_per_load = 0.5 / (G * dt);
     for ((veh, vs), w) in model.vehicles.iter().zip(&state.vehicles).zip(&mut ws.vehicles) {
+        if let Some(b3) = &veh.body3d {
+            vehicle3d::stage_tire_forces(model, veh, b3, vs, w);
+            continue;
+        }
         w.force_b = Vec2::ZERO;
         w.moment = 0.0;
         if vs.at_rest {
@@ -172,43 +183,7 @@ pub fn tire_forces(model: &Model, state: &State, ws: &mut Workspace) {
                 model.road.mu
             };
             let drive = if wheel.driven { w.command.drive_force / n_driven } else { 0.0 };
-            let force = match &wheel.tire {
-                TireModel::Linear => tire::linear_tire(&TireInput {
-                    load: ww.load,
-                    mu: mu_road * wheel.friction_scale,
-                    alpha_max: wheel.alpha_max,
-                    v_long,
-                    v_lat,
-                    brake: w.command.brake[i],
-                    drive,
-                    rolling_resistance: veh.rolling_resistance,
-                    abs: veh.inputs.abs,
-                    abs_min_fraction: veh.abs_min_fraction,
-                    brake_model: veh.brake_model,
-                    was_locked: vs.locked[i],
-                    // stop gain ½ m_w / dt with m_w = F_z / g
-                    stop_gain: ww.load * gain_per_load,
-                }),
-                TireModel::TmEasy(t) => {
-                    let out = t.evaluate(&TmEasyInput {
-                        load: ww.load,
-                        mu: mu_road * wheel.friction_scale,
-                        v_long,
-                        v_lat,
-                        spin: vs.spin[i],
-                        previous: vs.tire_force[i],
-                        brake: w.command.brake[i],
-                        drive,
-                        abs: veh.inputs.abs,
-                        rolling_resistance: veh.rolling_resistance,
-                        stop_gain: ww.load * gain_per_load,
-                        dt,
-                    });
-                    ww.spin = out.spin;
-                    ww.slip_force = out.slip_force;
-                    out.force
-                }
-            };
+            let force = wheel_force(veh, i, vs, &w.command, ww, mu_road, v_long, v_lat, drive, gain_per_load, dt);
             ww.force = force;
             ww.steer = delta;
             // body frame: F_x = cosδ F_l − sinδ F_s, F_y = sinδ F_l + cosδ F_s
@@ -216,6 +191,64 @@ pub fn tire_forces(model: &Model, state: &State, ws: &mut Workspace) {
             w.force_b += f;
             // M_z = x_i F_y − y_i F_x
             w.moment += p.cross(f);
+        }
+    }
+}
+
+/// One wheel's tire force (tire frame) from its contact-point velocity (v_long, v_lat) in the
+/// tire frame, its load `ww.load`, the road μ and its drive force; TMeasy wheels also leave
+/// their spin-update terms and dynamic force in `ww`. Shared by the planar and 3D models.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wheel_force(
+    veh: &Vehicle,
+    i: usize,
+    vs: &VehicleState,
+    command: &DriverCommand,
+    ww: &mut WheelWork,
+    mu_road: f64,
+    v_long: f64,
+    v_lat: f64,
+    drive: f64,
+    gain_per_load: f64,
+    dt: f64,
+) -> TireForce {
+    let wheel = &veh.wheels[i];
+    match &wheel.tire {
+        TireModel::Linear => tire::linear_tire(&TireInput {
+            load: ww.load,
+            mu: mu_road * wheel.friction_scale,
+            alpha_max: wheel.alpha_max,
+            v_long,
+            v_lat,
+            brake: command.brake[i],
+            drive,
+            rolling_resistance: veh.rolling_resistance,
+            abs: veh.inputs.abs,
+            abs_min_fraction: veh.abs_min_fraction,
+            brake_model: veh.brake_model,
+            was_locked: vs.locked[i],
+            // stop gain ½ m_w / dt with m_w = F_z / g
+            stop_gain: ww.load * gain_per_load,
+        }),
+        TireModel::TmEasy(t) => {
+            let out = t.evaluate(&TmEasyInput {
+                load: ww.load,
+                mu: mu_road * wheel.friction_scale,
+                v_long,
+                v_lat,
+                spin: vs.spin[i],
+                previous: vs.tire_force[i],
+                brake: command.brake[i],
+                drive,
+                abs: veh.inputs.abs,
+                rolling_resistance: veh.rolling_resistance,
+                stop_gain: ww.load * gain_per_load,
+                dt,
+            });
+            ww.spin = out.spin;
+            ww.slip_force = out.slip_force;
+            out.force
         }
     }
 }
@@ -229,6 +262,12 @@ pub fn integrate(model: &Model, state: &mut State, ws: &Workspace) -> Option<usi
     let dt = model.options.dt;
     let mut non_finite = None;
     for (i, ((veh, vs), w)) in model.vehicles.iter().zip(&mut state.vehicles).zip(&ws.vehicles).enumerate() {
+        if let Some(b3) = &veh.body3d {
+            if !vehicle3d::stage_integrate(veh, b3, vs, w, dt) {
+                non_finite.get_or_insert(i);
+            }
+            continue;
+        }
         if vs.at_rest {
             vs.accel_b = Vec2::ZERO;
             continue;
@@ -291,6 +330,16 @@ pub fn integrate(model: &Model, state: &mut State, ws: &Workspace) -> Option<usi
     non_finite
 }
 
+/// After contact detection and impulses: carry the footprint velocity changes of 3D
+/// vehicles to their bodies (`vehicle3d.rs`).
+pub fn carry_impulses(model: &Model, state: &mut State) {
+    for (veh, vs) in model.vehicles.iter().zip(&mut state.vehicles) {
+        if let Some(b3) = &veh.body3d {
+            vehicle3d::stage_carry_impulses(b3, vs);
+        }
+    }
+}
+
 /// Whether the non-dissipative forces (drive, grade) can be held by the braked and rolling
 /// wheels of a vehicle standing still: |F_along| ≤ Σ (k_b μ + f_r) F_z and
 /// |F_across| ≤ Σ μ F_z.
@@ -318,6 +367,13 @@ pub fn can_hold_at_rest(model: &Model, vehicle: usize, command: &DriverCommand, 
 pub fn rest(model: &Model, state: &mut State, ws: &Workspace, came_to_rest: &mut Vec<usize>) {
     let o = &model.options;
     for (i, (vs, w)) in state.vehicles.iter_mut().zip(&ws.vehicles).enumerate() {
+        let veh = &model.vehicles[i];
+        if let Some(b3) = &veh.body3d {
+            if vehicle3d::stage_rest(model, veh, b3, vs, w) {
+                came_to_rest.push(i);
+            }
+            continue;
+        }
         let holdable = || can_hold_at_rest(model, i, &w.command, w.sin, w.cos);
         if vs.at_rest {
             vs.at_rest = holdable();

@@ -138,6 +138,19 @@ fn geometry(spec_json: &str) -> PyResult<String> {
                 "alpha_max": v.wheels.iter().map(|w| w.alpha_max).collect::<Vec<_>>(),
                 "roll_moment_front_share": v.roll_front_share,
                 "mass": v.mass,
+                "model": if v.body3d.is_some() { "3d" } else { "planar" },
+                "body3d": v.body3d.as_ref().map(|b| serde_json::json!({
+                    "roll_inertia": b.mass.inertia_b.x,
+                    "pitch_inertia": b.mass.inertia_b.y,
+                    "spring_rate": b.corners.iter().map(|c| c.spring_rate).collect::<Vec<_>>(),
+                    "series_rate": b.corners.iter().map(|c| c.rate).collect::<Vec<_>>(),
+                    "damping": b.corners.iter().map(|c| c.damping).collect::<Vec<_>>(),
+                    "static_load": b.corners.iter().map(|c| c.static_load).collect::<Vec<_>>(),
+                    "anti_roll_rate": b.anti_roll_rate,
+                    "body_friction": b.body_friction,
+                    "body_box_b": [b.body_points_b[0].x, b.body_points_b[0].y, b.body_points_b[0].z,
+                                   b.body_points_b[6].x, b.body_points_b[6].y, b.body_points_b[6].z],
+                })),
             })
         })
         .collect();
@@ -175,6 +188,30 @@ fn history_dict<'py>(py: Python<'py>, h: &History) -> PyResult<Bound<'py, PyDict
     d.set_item("slip_angle", PyArray1::from_vec(py, wheel(&|x| &x.slip_angle)).reshape([v, t, 4])?)?;
     d.set_item("wheel_steer", PyArray1::from_vec(py, wheel(&|x| &x.wheel_steer)).reshape([v, t, 4])?)?;
     d.set_item("wheel_spin", PyArray1::from_vec(py, wheel(&|x| &x.wheel_spin)).reshape([v, t, 4])?)?;
+    // 3D vehicles: roll, pitch, CG height and spring travels (NaN rows for planar vehicles);
+    // the keys are there only when some vehicle is 3D
+    if h.vehicles.iter().any(|vh| !vh.heave.is_empty()) {
+        let series = |f: &dyn Fn(&crashrecon_core::results::VehicleHistory) -> &Vec<f64>| {
+            let mut out: Vec<f64> = Vec::with_capacity(v * t);
+            for vh in &h.vehicles {
+                let s = f(vh);
+                if s.len() == t { out.extend(s) } else { out.extend(std::iter::repeat_n(f64::NAN, t)) }
+            }
+            out
+        };
+        d.set_item("roll", PyArray1::from_vec(py, series(&|x| &x.roll)).reshape([v, t])?)?;
+        d.set_item("pitch", PyArray1::from_vec(py, series(&|x| &x.pitch)).reshape([v, t])?)?;
+        d.set_item("heave", PyArray1::from_vec(py, series(&|x| &x.heave)).reshape([v, t])?)?;
+        let mut travel: Vec<f64> = Vec::with_capacity(v * t * 4);
+        for vh in &h.vehicles {
+            if vh.suspension_travel.len() == t {
+                travel.extend(vh.suspension_travel.iter().flatten());
+            } else {
+                travel.extend(std::iter::repeat_n(f64::NAN, 4 * t));
+            }
+        }
+        d.set_item("suspension_travel", PyArray1::from_vec(py, travel).reshape([v, t, 4])?)?;
+    }
     let flags = |f: &dyn Fn(&crashrecon_core::results::VehicleHistory) -> &Vec<[bool; 4]>| {
         let mut out: Vec<bool> = Vec::with_capacity(v * t * 4);
         for vh in &h.vehicles {
