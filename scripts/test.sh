@@ -40,7 +40,7 @@ if [ "$rc" -ne 0 ] && [ "$rc" -ne 5 ]; then exit "$rc"; fi
 
 step "examples"
 out=$(mktemp -d)
-for case in examples/*.yaml; do
+for case in examples/*.yaml examples/3d/*.yaml; do
   name=$(basename "$case" .yaml)
   crashrecon simulate "$case" -o "$out/$name" > /dev/null || { echo "example failed: $case"; exit 1; }
   echo "ok: $case"

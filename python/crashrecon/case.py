@@ -46,10 +46,9 @@ from pydantic import (
     field_validator,
     model_validator,
 )
-from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from .errors import CaseError, Problem, UnitError, VehicleDatabaseError, format_path
-from .units import describe_value, format_number, kind as get_kind, refuse_bare_angles, to_si
+from .units import describe_value, format_number, refuse_bare_angles, to_si
 
 __all__ = [
     "SCHEMA_ID",
@@ -69,185 +68,22 @@ SCHEMA_ID = "crashrecon/1"
 
 WHEELS = ("fl", "fr", "rl", "rr")
 
-# --------------------------------------------------------------------------------------
-# physical values
-# --------------------------------------------------------------------------------------
-
-
-def _fail(message: str) -> PydanticCustomError:
-    # the message goes through the context so that braces in user input stay literal
-    return PydanticCustomError("crashrecon", "{detail}", {"detail": message})
-
-
-def _bound_text(value: float, kind_name: str) -> str:
-    k = get_kind(kind_name)
-    if value == 0:
-        return "0"
-    if k.name == "angle":
-        return f"{format_number(value)} rad ({format_number(math.degrees(value))} deg)"
-    return f"{format_number(value)} {k.symbol}".rstrip()
-
-
-@dataclass(frozen=True)
-class QuantityInfo:
-    """Marks a model field as a physical value: its kind and the range it must lie in."""
-
-    kind: str
-    gt: float | None = None
-    ge: float | None = None
-    lt: float | None = None
-    le: float | None = None
-
-    def check(self, raw: Any) -> float:
-        """Convert ``raw`` to SI and check the range; raises ``PydanticCustomError``."""
-        try:
-            value = to_si(raw, self.kind)
-        except UnitError as exc:
-            raise _fail(str(exc)) from None
-        given = describe_value(raw, self.kind)
-        for bound, ok, sign in (
-            (self.gt, lambda b: value > b, ">"),
-            (self.ge, lambda b: value >= b, ">="),
-            (self.lt, lambda b: value < b, "<"),
-            (self.le, lambda b: value <= b, "<="),
-        ):
-            if bound is not None and not ok(bound):
-                raise _fail(f"must be {sign} {_bound_text(bound, self.kind)}, got {given}")
-        return value
-
-    def range_text(self) -> str:
-        """``> 0``, ``0 … 1``: the range for documentation."""
-        parts = []
-        if self.gt is not None:
-            parts.append(f"> {_bound_text(self.gt, self.kind)}")
-        if self.ge is not None:
-            parts.append(f">= {_bound_text(self.ge, self.kind)}")
-        if self.lt is not None:
-            parts.append(f"< {_bound_text(self.lt, self.kind)}")
-        if self.le is not None:
-            parts.append(f"<= {_bound_text(self.le, self.kind)}")
-        return ", ".join(parts)
-
-
-def Q(kind_name: str, *, gt=None, ge=None, lt=None, le=None) -> Any:
-    """An annotated float field holding a physical value of ``kind_name`` (SI after parse)."""
-    info = QuantityInfo(kind_name, gt, ge, lt, le)
-    k = get_kind(kind_name)
-    number: dict[str, Any] = {"type": "number"}
-    for key, bound in (("exclusiveMinimum", gt), ("minimum", ge), ("exclusiveMaximum", lt),
-                       ("maximum", le)):
-        if bound is not None:
-            number[key] = bound
-    schema = {
-        "anyOf": [number, {"type": "string", "examples": list(k.examples)}],
-        "x-kind": k.name,
-        "x-si-unit": k.symbol or "1",
-    }
-    return Annotated[float, BeforeValidator(info.check), WithJsonSchema(schema), info]
-
-
-def _check_point(raw: Any) -> Any:
-    if not isinstance(raw, (list, tuple)) or len(raw) != 2:
-        raise _fail(f"must be a point [x, y] of two lengths, got {describe_value(raw, 'length')}")
-    return raw
-
-
-Length = Q("length")
-Point = Annotated[tuple[Length, Length], BeforeValidator(_check_point)]
-Polygon = Annotated[list[Point], Field(min_length=3)]
-Fraction = Q("dimensionless", ge=0, le=1)
-Coordinate = Q("length", ge=-1e6, le=1e6)
-CoordinatePoint = Annotated[tuple[Coordinate, Coordinate], BeforeValidator(_check_point)]
-WorldPolygon = Annotated[list[CoordinatePoint], Field(min_length=3)]
-
-
-def _check_ref(raw: Any) -> Any:
-    if isinstance(raw, bool) or not isinstance(raw, (int, str)):
-        raise _fail(f"must be an index (0, 1, …) or a name, got {describe_value(raw, 'dimensionless')}")
-    if isinstance(raw, int) and raw < 0:
-        raise _fail(f"must be an index >= 0 or a name, got {raw}")
-    if isinstance(raw, str) and not raw.strip():
-        raise _fail("must be an index (0, 1, …) or a name, got an empty string")
-    return raw
-
-
-#: A reference to a vehicle or obstacle: index (from 0) or its ``name``; an index after load.
-Ref = Annotated[
-    Any,
-    BeforeValidator(_check_ref),
-    WithJsonSchema({"anyOf": [{"type": "integer", "minimum": 0}, {"type": "string"}]}),
-]
-
-
-def _check_raw_value(raw: Any) -> Any:
-    if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
-        raise _fail(f"must be a number or a string with unit, got {describe_value(raw, 'dimensionless')}")
-    if isinstance(raw, float) and not math.isfinite(raw):
-        raise _fail(f"must be a finite number, got {format_number(raw)}")
-    return raw
-
-
-#: A value whose kind depends on another field (sequence abscissae, parameter bounds);
-#: converted to SI once the kind is known.
-RawValue = Annotated[
-    Any,
-    BeforeValidator(_check_raw_value),
-    WithJsonSchema({"anyOf": [{"type": "number"}, {"type": "string"}]}),
-]
-
-
-class _Model(BaseModel):
-    # defer_build: a model's validator is built when first used, from the case down in one
-    # pass, instead of one per class when the module is imported (0.2 s of import). A
-    # command that validates a case pays it then: `check` measured within the noise
-    # (0.52 -> 0.48 s CPU, 15 interleaved runs each)
-    model_config = ConfigDict(extra="forbid", validate_default=False, hide_input_in_errors=False, defer_build=True)
-
-    @model_validator(mode="wrap")
-    @classmethod
-    def _with_raw_checks(cls, data: Any, handler, info: ValidationInfo):
-        # consistency checks normally run after the fields validated; when a field fails,
-        # the checks that can be made on the raw input still run, so that every problem
-        # is reported at once
-        try:
-            return handler(data)
-        except ValidationError as exc:
-            extra = cls._raw_problems(data, info) if isinstance(data, dict) else []
-            if not extra:
-                raise
-            raise _merge_errors(exc, extra, cls.__name__) from None
-
-    @classmethod
-    def _raw_problems(cls, data: dict, info: ValidationInfo) -> list[tuple[tuple, str, Any]]:
-        """Problems visible in the raw input of this object (used only when a field failed)."""
-        return []
-
-
-def _merge_errors(exc: ValidationError, extra: list[tuple[tuple, str, Any]], title: str) -> ValidationError:
-    """``exc``'s problems plus ``extra``; ``exc`` unchanged if its errors cannot be rebuilt."""
-    details: list[InitErrorDetails] = []
-    try:
-        for err in exc.errors(include_url=False):
-            ctx = err.get("ctx")
-            if err["type"] == "crashrecon":
-                details.append(InitErrorDetails(type=_fail(str((ctx or {}).get("detail", err["msg"]))), loc=tuple(err["loc"]), input=err.get("input")))
-            elif ctx:
-                details.append(InitErrorDetails(type=err["type"], loc=tuple(err["loc"]), input=err.get("input"), ctx=ctx))
-            else:
-                details.append(InitErrorDetails(type=err["type"], loc=tuple(err["loc"]), input=err.get("input")))
-        details += [InitErrorDetails(type=_fail(m), loc=loc, input=v) for loc, m, v in extra]
-        return ValidationError.from_exception_data(title, details)
-    except Exception:  # an error type that cannot be rebuilt: keep the original problems
-        return exc
-
-
-def _errors(errors: list[tuple[tuple, str, Any]], title: str) -> ValidationError:
-    """Several located problems raised from one validator."""
-    return ValidationError.from_exception_data(
-        title,
-        [InitErrorDetails(type=_fail(message), loc=loc, input=value) for loc, message, value in errors],
-    )
-
+from .case_body3d import Body3d, body3d_estimates  # noqa: E402
+from .terrain import Terrain  # noqa: E402
+from .case_fields import (  # noqa: E402  (the schema's building blocks; re-exported)
+    Coordinate,
+    CoordinatePoint,
+    Fraction,
+    Point,
+    QuantityInfo,
+    Q,
+    RawValue,
+    Ref,
+    WorldPolygon,
+    _errors,
+    _fail,
+    _Model,
+)
 
 # --------------------------------------------------------------------------------------
 # driver inputs
@@ -704,6 +540,8 @@ class Vehicle(_Model):
     crush_stiffness: Optional[Q("dimensionless", gt=0, le=1e9)] = Field(None, description="Relative crush stiffness used to split dissipated energy between the vehicles (default: proportional to mass).")
     initial: Initial = Field(description="Initial pose and velocity.")
     inputs: Inputs = Field(default_factory=Inputs, description="Driver inputs.")
+    dynamics: Literal["planar", "3d"] = Field("planar", description="Vehicle model: `planar` (the 4-wheel model in the road plane with quasi-static loads, the default) or `3d` (a 6-DOF body on four suspension corners on the `terrain`, with roll, pitch, wheel lift and rollover; docs/vehicle-3d.md).")
+    body3d: Optional[Body3d] = Field(None, description="Parameters of the 3D model (with `dynamics: 3d`; every value has an estimate).")
 
     _merge = model_validator(mode="before")(_merge_database)
 
@@ -738,6 +576,8 @@ class Vehicle(_Model):
             errors.append((("inputs", "steering_wheel"), "needs the vehicle's `steer_ratio` (or a `steering.map`)", None))
         if self.steering.map is not None and self.steer_ratio is not None:
             errors.append((("steering", "map"), "give either `steer_ratio` or `steering.map`, not both", None))
+        if self.body3d is not None and self.dynamics != "3d":
+            errors.append((("body3d",), "is only used with `dynamics: 3d`", None))
         if errors:
             raise _errors(errors, "Vehicle")
         return self
@@ -1412,6 +1252,7 @@ class Case(_Model):
     underlay: Optional[Underlay] = Field(None, description="Scene diagram or aerial photo drawn under the scene (display only; ignored by the simulation).")
     edr: list[EdrEvidence] = Field(default_factory=list, description="Event data recorder records as evidence, one entry per record (docs/edr.md).")
     avoidance: Optional[Avoidance] = Field(None, description="Hazard and options of the avoidance analysis (`crashrecon avoidance`, docs/avoidance.md).")
+    terrain: Optional[Terrain] = Field(None, description="Ground heights under 3D vehicles (`dynamics: 3d`): a grid, an ESRI ASCII grid, a mesh or a point cloud (default: the road plane with `road.grade`). Planar vehicles ignore it.")
 
     _provenance: dict[str, str] = PrivateAttr(default_factory=dict)
     _source: Optional[str] = PrivateAttr(default=None)
@@ -2313,6 +2154,9 @@ def applied_defaults(case: Case) -> list[dict[str, Any]]:
                 out.append({"field": path, "value": list(value) if isinstance(value, tuple) else value, "origin": "default"})
 
     walk(case, ())
+    for i, v in enumerate(case.vehicles):
+        if v.dynamics == "3d":
+            out += body3d_estimates(v.body3d, f"vehicles[{i}].body3d")
     return out
 
 

@@ -19,6 +19,8 @@ import math
 from typing import Any
 
 from .case import WHEELS, Case, parameter_kind, parse_parameter_path
+from .case_body3d import body3d_spec
+from .terrain import terrain_spec
 from .errors import CaseError, Problem, format_path
 
 __all__ = [
@@ -168,6 +170,7 @@ def _vehicle(case: Case, i: int, origins: _Origins) -> dict[str, Any]:
             "course": v.initial.course,
             "yaw_rate": v.initial.yaw_rate,
         },
+        **({"model": "3d", "body3d": body3d_spec(v.body3d)} if v.dynamics == "3d" else {}),
         "inputs": {
             "over": inputs.over,
             "steer": _sequence(inputs.steer.at, inputs.steer.value) if inputs.steer else None,
@@ -284,6 +287,10 @@ def compile_with_origins(case: Case) -> tuple[dict[str, Any], _Origins]:
             "record": s.record,
         },
     }
+    if case.terrain is not None:
+        # absent unless given, so that the spec (and its hash) of a case without it is unchanged
+        spec["terrain"] = terrain_spec(case.terrain, case.source)
+        origins.add("terrain", "terrain")
     return spec, origins
 
 

@@ -317,5 +317,22 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STIFFNESS_MAX_SUBSTEP_S", crashrecon_core::stiffness::MAX_SUBSTEP_S)?;
     // the gravity the engine integrates with: Python imports it, never re-types it
     m.add("G", crashrecon_core::G)?;
+    m.add("TERRAIN_MAX_GRID_NODES_PER_SIDE", crashrecon_core::terrain::MAX_GRID_NODES_PER_SIDE)?;
+    // the 3D model's estimates where a case gives no value (the case schema's texts state them)
+    {
+        use crashrecon_core::vehicle3d as v3;
+        let d = PyDict::new(m.py());
+        d.set_item("roll_inertia_share", v3::ROLL_INERTIA_SHARE)?;
+        d.set_item("pitch_inertia_share", v3::PITCH_INERTIA_SHARE)?;
+        d.set_item("ride_frequency_hz", v3::DEFAULT_RIDE_FREQUENCY_HZ)?;
+        d.set_item("damping_ratio", v3::DEFAULT_DAMPING_RATIO)?;
+        d.set_item("tire_rate_n_per_m", v3::DEFAULT_TIRE_RATE)?;
+        d.set_item("bump_travel_m", v3::DEFAULT_BUMP_TRAVEL)?;
+        d.set_item("bump_rate_factor", v3::BUMP_RATE_FACTOR)?;
+        d.set_item("body_height_m", v3::DEFAULT_BODY_HEIGHT)?;
+        d.set_item("ground_clearance_m", v3::DEFAULT_GROUND_CLEARANCE)?;
+        d.set_item("body_friction", v3::DEFAULT_BODY_FRICTION)?;
+        m.add("VEHICLE3D_DEFAULTS", d)?;
+    }
     Ok(())
 }

@@ -21,7 +21,7 @@ import numpy as np
 from .atomic import atomic_path, write_text_atomic
 from .resultdoc import SCHEMA, vehicle_names
 
-__all__ = ["COLUMNS", "WHEELS", "timeseries_table", "write_timeseries"]
+__all__ = ["COLUMNS", "COLUMNS_3D", "WHEELS", "timeseries_table", "write_timeseries"]
 
 WHEELS = ("fl", "fr", "rl", "rr")
 
@@ -60,6 +60,13 @@ _WHEEL_COLUMNS = [
 COLUMNS: list[tuple[str, str]] = _BASE_COLUMNS + [
     (name.format(w=w), f"{w.upper()}: {text}") for name, text in _WHEEL_COLUMNS for w in WHEELS
 ]
+
+#: Columns added when some vehicle is 3D (`dynamics: 3d`); NaN in the rows of planar vehicles.
+COLUMNS_3D: list[tuple[str, str]] = [
+    ("roll_deg", "body roll angle (ISO 8855: + right side down), deg"),
+    ("pitch_deg", "body pitch angle (ISO 8855: + nose down), deg"),
+    ("heave_m", "CG height z (world), m"),
+] + [(f"travel_{w}_m", f"{w.upper()}: spring travel from static ride (+ compression), m") for w in WHEELS]
 
 _BOOL_COLUMNS = {f"sliding_{w}" for w in WHEELS} | {f"locked_{w}" for w in WHEELS}
 
@@ -143,6 +150,13 @@ def timeseries_table(result: Any, spec: Mapping[str, Any] | None = None) -> dict
         for k, w in enumerate(WHEELS):
             table[pattern.format(w=w)] = values[:, k] if values.size else values.reshape(0)
     assert list(table) == [name for name, _ in COLUMNS]
+    if "heave" in history:
+        table["roll_deg"] = np.degrees(flat(channel("roll", (n_vehicles, n_times))))
+        table["pitch_deg"] = np.degrees(flat(channel("pitch", (n_vehicles, n_times))))
+        table["heave_m"] = flat(channel("heave", (n_vehicles, n_times)))
+        travel = flat(channel("suspension_travel", (n_vehicles, n_times, 4)))
+        for k, w in enumerate(WHEELS):
+            table[f"travel_{w}_m"] = travel[:, k]
     return table
 
 
