@@ -89,6 +89,11 @@ impl<'m> Simulation<'m> {
         &self.ws
     }
 
+    /// The impacts so far, in time order.
+    pub fn impacts(&self) -> &[ImpactRecord] {
+        &self.impacts
+    }
+
     /// The end status, once the run has ended.
     pub fn status(&self) -> Option<Status> {
         self.status

@@ -565,7 +565,11 @@ fn corner_rates(field: &dyn Fn(&str) -> String, s: &AxleSuspensionSpec, corner_m
 
 /// Wheel-loads stage: the corner loads of the current pose.
 pub(crate) fn stage_wheel_loads(model: &Model, b3: &Body3d, vs: &VehicleState, w: &mut VehicleWork) {
-    let s3 = vs.body3d.as_ref().expect("a 3D vehicle has a 3D state");
+    // a 3D vehicle always has a 3D state (`State::initial`); a hand-built state without one
+    // (`Simulation::from_state`) leaves the loads at zero rather than panic
+    let Some(s3) = vs.body3d.as_ref() else {
+        return;
+    };
     let loads = b3.corner_loads(s3, &model.terrain, &mut w.w3);
     for (wheel, load) in w.wheels.iter_mut().zip(loads) {
         wheel.load = load;
@@ -576,18 +580,17 @@ pub(crate) fn stage_wheel_loads(model: &Model, b3: &Body3d, vs: &VehicleState, w
 /// corners' normal loads and the body–ground contact, summed into a world force and a
 /// moment about the CG.
 pub(crate) fn stage_tire_forces(model: &Model, veh: &Vehicle, b3: &Body3d, vs: &VehicleState, w: &mut VehicleWork) {
-    let s3 = vs.body3d.as_ref().expect("a 3D vehicle has a 3D state");
     w.w3.force_w = Vec3::ZERO;
     w.w3.torque_w = Vec3::ZERO;
     w.force_b = Vec2::ZERO;
     w.moment = 0.0;
-    if vs.at_rest {
+    let Some(s3) = vs.body3d.as_ref().filter(|_| !vs.at_rest) else {
         for wheel in &mut w.wheels {
             wheel.force = TireForce::default();
             wheel.steer = 0.0;
         }
         return;
-    }
+    };
     let dt = model.options.dt;
     let gain_per_load = 0.5 / (G * dt);
     let zones = !model.road.zones.is_empty();

@@ -349,3 +349,41 @@ fn a_j_turn_rolls_a_car_whose_static_stability_factor_is_below_mu_and_not_one_ab
     assert!(high > std::f64::consts::FRAC_PI_2, "SSF 0.72: max roll {high} rad");
     assert!(low < 0.2, "SSF 1.6: max roll {low} rad");
 }
+
+#[test]
+fn two_3d_cars_in_a_t_bone_exchange_horizontal_momentum_and_come_to_rest() {
+    // the struck car stands across the striking car's path; automatic contact on the footprints
+    let mut striking = car3d(14.0, 0.55, 1.5, 30_000.0, 3000.0);
+    striking["initial"] = json!({"x": -6.0, "y": 0.0, "heading": 0.0, "speed": 14.0});
+    let mut struck = car3d(0.0, 0.55, 1.5, 30_000.0, 3000.0);
+    struck["name"] = json!("struck");
+    struck["initial"] = json!({"x": 0.0, "y": 0.0, "heading": std::f64::consts::FRAC_PI_2, "speed": 0.0});
+    let s = json!({"vehicles": [striking, struck], "road": {"mu": 0.8}, "options": {"t_max": 10.0}});
+    let m = model(s);
+    let momentum = |sim: &Simulation| -> (f64, f64) {
+        let v: Vec<_> = sim.state().vehicles.iter().map(|v| v.body3d.unwrap().body.velocity_w).collect();
+        (MASS * (v[0].x + v[1].x), MASS * (v[0].y + v[1].y))
+    };
+    let mut sim = Simulation::new(&m);
+    let mut checked = false;
+    for _ in 0..5000 {
+        let before = momentum(&sim);
+        let n_before = sim.impacts().len();
+        if !sim.step() {
+            break;
+        }
+        if sim.impacts().len() > n_before && !checked {
+            // over the impulse step the tires act for one step only: Σ m V changes by at most
+            // their force × dt (≤ μ m g dt per car); the impulse itself conserves it
+            let after = momentum(&sim);
+            let tire_bound = 2.0 * 0.8 * MASS * G * 0.002 * 1.01;
+            assert!((after.0 - before.0).abs() < tire_bound && (after.1 - before.1).abs() < tire_bound,
+                "momentum {before:?} -> {after:?}");
+            let v1 = sim.state().vehicles[1].body3d.unwrap().body.velocity_w;
+            assert!(v1.x > 3.0, "the struck car is pushed along +X: {v1:?}");
+            checked = true;
+        }
+    }
+    assert!(checked, "no impact");
+    assert_eq!(sim.status(), Some(Status::AtRest));
+}
