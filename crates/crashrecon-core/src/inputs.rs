@@ -40,6 +40,11 @@ impl Sequence {
         }
     }
 
+    /// Abscissa of the last knot (the value is constant after it).
+    pub fn last_at(&self) -> f64 {
+        self.at[self.at.len() - 1]
+    }
+
     /// A constant sequence.
     pub fn constant(v: f64) -> Self {
         Sequence {
@@ -110,6 +115,20 @@ pub struct DriverCommand {
 }
 
 impl VehicleInputs {
+    /// Whether an input that can set a standing vehicle moving (the drive force, a speed
+    /// target, and with `on_slope` the brakes, released on a grade) still changes after time
+    /// `t`: a run whose vehicles are all at rest does not end before that (over distance
+    /// such inputs cannot change while the vehicle stands).
+    pub fn may_start_after(&self, t: f64, on_slope: bool) -> bool {
+        if self.over != SequenceAxis::Time {
+            return false;
+        }
+        let pending = |s: &Option<Sequence>| s.as_ref().is_some_and(|s| s.last_at() > t);
+        pending(&self.drive_force)
+            || (on_slope && self.brake.iter().any(pending))
+            || self.follow_speed.as_ref().is_some_and(|f| f.target.last_at() > t)
+    }
+
     /// Evaluate the command at time `t` after `distance` metres of CG travel.
     pub fn command(&self, t: f64, distance: f64) -> DriverCommand {
         let x = match self.over {

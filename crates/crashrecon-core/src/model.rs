@@ -271,6 +271,13 @@ pub struct Model {
     pub terrain: Terrain,
 }
 
+impl Model {
+    /// Whether the ground is not level everywhere (a road grade, or a terrain grid).
+    pub fn sloped(&self) -> bool {
+        self.road.gravity_w != Vec2::ZERO || matches!(self.terrain, Terrain::Grid(_))
+    }
+}
+
 // ---- validation helpers -------------------------------------------------------------------
 
 fn finite(field: &str, v: f64) -> Result<f64, ModelError> {

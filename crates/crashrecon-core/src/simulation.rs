@@ -207,11 +207,13 @@ impl<'m> Simulation<'m> {
         false
     }
 
-    /// Every vehicle at rest, no explicit impact pending, no pair engaging.
+    /// Every vehicle at rest, no explicit impact pending, no pair engaging, and no input
+    /// still to come that could set a vehicle moving.
     fn all_done(&self) -> bool {
         self.state.vehicles.iter().all(|v| v.at_rest)
             && self.next_explicit >= self.model.impacts.len()
             && self.pairs.iter().all(|p| !matches!(p.phase, PairPhase::Engaging { .. }))
+            && !self.model.vehicles.iter().any(|v| v.inputs.may_start_after(self.state.time, self.model.sloped()))
     }
 
     /// Exchange explicit impulses whose time has come.
@@ -323,7 +325,7 @@ impl<'m> Simulation<'m> {
                 h.roll.push(roll);
                 h.pitch.push(pitch);
                 h.heave.push(s3.body.position_w.z);
-                h.suspension_travel.push(w.w3.travel);
+                h.suspension_travel.push(w.w3.as_ref().map_or([f64::NAN; 4], |w3| w3.travel));
             }
         }
     }

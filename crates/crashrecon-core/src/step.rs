@@ -45,7 +45,7 @@ pub struct WheelWork {
 }
 
 /// Per-vehicle derived values of the current step.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct VehicleWork {
     /// sin ψ of the current heading (set by [`kinematics`]).
     pub sin: f64,
@@ -59,8 +59,8 @@ pub struct VehicleWork {
     pub force_b: Vec2,
     /// Yaw moment of tire forces about the CG, N·m.
     pub moment: f64,
-    /// 3D model values (`vehicle3d.rs`; unused by planar vehicles).
-    pub w3: Work3d,
+    /// 3D model values (`vehicle3d.rs`; `None` for planar vehicles, whose work stays small).
+    pub w3: Option<Box<Work3d>>,
 }
 
 /// Derived per-step values (no state).
@@ -74,7 +74,14 @@ impl Workspace {
     /// A workspace sized for `model`.
     pub fn new(model: &Model) -> Self {
         Workspace {
-            vehicles: vec![VehicleWork::default(); model.vehicles.len()],
+            vehicles: model
+                .vehicles
+                .iter()
+                .map(|v| VehicleWork {
+                    w3: v.body3d.as_ref().map(|_| Box::default()),
+                    ..VehicleWork::default()
+                })
+                .collect(),
         }
     }
 }

@@ -567,10 +567,10 @@ fn corner_rates(field: &dyn Fn(&str) -> String, s: &AxleSuspensionSpec, corner_m
 pub(crate) fn stage_wheel_loads(model: &Model, b3: &Body3d, vs: &VehicleState, w: &mut VehicleWork) {
     // a 3D vehicle always has a 3D state (`State::initial`); a hand-built state without one
     // (`Simulation::from_state`) leaves the loads at zero rather than panic
-    let Some(s3) = vs.body3d.as_ref() else {
+    let (Some(s3), Some(w3)) = (vs.body3d.as_ref(), w.w3.as_deref_mut()) else {
         return;
     };
-    let loads = b3.corner_loads(s3, &model.terrain, &mut w.w3);
+    let loads = b3.corner_loads(s3, &model.terrain, w3);
     for (wheel, load) in w.wheels.iter_mut().zip(loads) {
         wheel.load = load;
     }
@@ -580,10 +580,13 @@ pub(crate) fn stage_wheel_loads(model: &Model, b3: &Body3d, vs: &VehicleState, w
 /// corners' normal loads and the body–ground contact, summed into a world force and a
 /// moment about the CG.
 pub(crate) fn stage_tire_forces(model: &Model, veh: &Vehicle, b3: &Body3d, vs: &VehicleState, w: &mut VehicleWork) {
-    w.w3.force_w = Vec3::ZERO;
-    w.w3.torque_w = Vec3::ZERO;
     w.force_b = Vec2::ZERO;
     w.moment = 0.0;
+    let Some(w3) = w.w3.as_deref_mut() else {
+        return;
+    };
+    w3.force_w = Vec3::ZERO;
+    w3.torque_w = Vec3::ZERO;
     let Some(s3) = vs.body3d.as_ref().filter(|_| !vs.at_rest) else {
         for wheel in &mut w.wheels {
             wheel.force = TireForce::default();
@@ -602,7 +605,7 @@ pub(crate) fn stage_tire_forces(model: &Model, veh: &Vehicle, b3: &Body3d, vs: &
     for i in 0..4 {
         let wheel = &veh.wheels[i];
         let delta = if wheel.steered { front[i & 1] } else { 0.0 };
-        let (n, p, vp) = (w.w3.normal_w[i], w.w3.point_w[i], w.w3.point_velocity_w[i]);
+        let (n, p, vp) = (w3.normal_w[i], w3.point_w[i], w3.point_velocity_w[i]);
         // the wheel's direction in the terrain's tangent plane
         let (sd, cd) = delta.sin_cos();
         let e = q.rotate(Vec3::new(cd, sd, 0.0));
@@ -613,36 +616,36 @@ pub(crate) fn stage_tire_forces(model: &Model, veh: &Vehicle, b3: &Body3d, vs: &
         if len < 1e-6 {
             // the wheel points along the normal (the car on its nose or tail): no tire force
             ww.force = TireForce::default();
-            w.w3.wheel_dir_w[i] = Vec3::ZERO;
+            w3.wheel_dir_w[i] = Vec3::ZERO;
             continue;
         }
         let el = along * (1.0 / len);
         let es = n.cross(el);
-        w.w3.wheel_dir_w[i] = el;
+        w3.wheel_dir_w[i] = el;
         let mu_road = if zones { model.road.mu_at(Vec2::new(p.x, p.y)) } else { model.road.mu };
         let drive = if wheel.driven { w.command.drive_force / n_driven } else { 0.0 };
         let force = step::wheel_force(veh, i, vs, &w.command, ww, mu_road, vp.dot(el), vp.dot(es), drive, gain_per_load, dt);
         ww.force = force;
         let f = n * ww.load + el * force.long + es * force.lat;
-        w.w3.force_w += f;
-        w.w3.torque_w += (p - cg).cross(f);
+        w3.force_w += f;
+        w3.torque_w += (p - cg).cross(f);
     }
-    b3.body_contact(s3, &model.terrain, &mut w.w3);
+    b3.body_contact(s3, &model.terrain, w3);
     // the planar summary of the footprint (body frame of the heading): horizontal force, yaw moment
-    w.force_b = Vec2::new(w.w3.force_w.x, w.w3.force_w.y).unrotate_sc(w.sin, w.cos);
-    w.moment = w.w3.torque_w.z;
+    w.force_b = Vec2::new(w3.force_w.x, w3.force_w.y).unrotate_sc(w.sin, w.cos);
+    w.moment = w3.torque_w.z;
 }
 
 /// Integrate stage: advance the body and the TMeasy wheel spins, and set the footprint.
 /// Returns `false` (and commits nothing) when the update is not finite.
 pub(crate) fn stage_integrate(veh: &Vehicle, b3: &Body3d, vs: &mut VehicleState, w: &VehicleWork, dt: f64) -> bool {
-    let Some(mut s3) = vs.body3d else {
+    let (Some(mut s3), Some(w3)) = (vs.body3d, w.w3.as_deref()) else {
         return true;
     };
     if vs.at_rest {
         return true;
     }
-    b3.integrate(&mut s3, &w.w3, dt);
+    b3.integrate(&mut s3, w3, dt);
     let fp = b3.footprint(&s3, vs.heading);
     let mut spin = vs.spin;
     if veh.has_wheel_spin {
@@ -651,7 +654,7 @@ pub(crate) fn stage_integrate(veh: &Vehicle, b3: &Body3d, vs: &mut VehicleState,
             if let TireModel::TmEasy(t) = &wheel.tire {
                 // the new contact-point velocity along the wheel (same direction)
                 let arm = s3.body.orientation.rotate(b3.corners[k].point_b);
-                let v_long = (s3.body.velocity_w + omega_w.cross(arm)).dot(w.w3.wheel_dir_w[k]);
+                let v_long = (s3.body.velocity_w + omega_w.cross(arm)).dot(w3.wheel_dir_w[k]);
                 let dv = v_long - ww.spin.v_long;
                 spin[k] = tmeasy::advance_spin(spin[k], dt, t.spin_inertia, t.rolling_radius, &ww.spin, dv);
             }
@@ -707,7 +710,7 @@ pub(crate) fn stage_carry_impulses(b3: &Body3d, vs: &mut VehicleState) {
 /// hold the vehicle against gravity's pull along the terrain and the drive force:
 /// |F_along| ≤ Σ (k_b μ + f_r) N + μ_body N_body and |F_across| ≤ Σ μ N + μ_body N_body.
 pub(crate) fn can_hold_at_rest(model: &Model, veh: &Vehicle, b3: &Body3d, vs: &VehicleState, w: &VehicleWork) -> bool {
-    let Some(s3) = vs.body3d.as_ref() else {
+    let (Some(s3), Some(w3)) = (vs.body3d.as_ref(), w.w3.as_deref()) else {
         return true;
     };
     let cg = s3.body.position_w;
@@ -717,17 +720,17 @@ pub(crate) fn can_hold_at_rest(model: &Model, veh: &Vehicle, b3: &Body3d, vs: &V
     let e = s3.body.orientation.rotate(Vec3::new(1.0, 0.0, 0.0));
     let along = e - n * e.dot(n);
     let (el, es) = if along.norm() < 1e-6 {
-        return pull.norm() <= b3.body_friction * w.w3.body_load;
+        return pull.norm() <= b3.body_friction * w3.body_load;
     } else {
         let el = along * (1.0 / along.norm());
         (el, n.cross(el))
     };
     let push_l = pull.dot(el) + w.command.drive_force;
     let push_s = pull.dot(es);
-    let body = b3.body_friction * w.w3.body_load;
+    let body = b3.body_friction * w3.body_load;
     let (mut hold_l, mut hold_s) = (body, body);
     for (i, (wheel, ww)) in veh.wheels.iter().zip(&w.wheels).enumerate() {
-        let p = w.w3.point_w[i];
+        let p = w3.point_w[i];
         let mu = model.road.mu_at(Vec2::new(p.x, p.y)) * wheel.friction_scale;
         hold_l += (w.command.brake[i] * mu + veh.rolling_resistance) * ww.load;
         hold_s += mu * ww.load;

@@ -306,3 +306,19 @@ fn tire_models_are_validated_with_the_field_named() {
     c["tires"] = json!([{"alpha_max": 0.12}, {"alpha_max": 2.0}]);
     assert_eq!(model(scenario(vec![c])).unwrap_err().field, "vehicles[0].tires[1].alpha_max");
 }
+
+#[test]
+fn a_car_standing_at_the_start_sets_off_when_its_speed_target_rises_later() {
+    // target 0 until 2 s, then up to 10 m/s and back to 0 by 9 s: the run must not end at
+    // rest at t = 0
+    let mut c = car(0.0, 0.0, 0.0, 0.0);
+    c["inputs"] = json!({"follow_speed": {"target": {"at": [0.0, 2.0, 4.0, 6.0, 9.0], "value": [0.0, 0.0, 10.0, 10.0, 0.0]}, "time_constant": 0.5}});
+    let r = run(scenario(vec![c]));
+    assert_eq!(r.status, Status::AtRest);
+    assert!(r.vehicles[0].rest_pose[0] > 20.0, "moved {} m", r.vehicles[0].rest_pose[0]);
+    // and one with a drive force from 1 s
+    let mut c = car(0.0, 0.0, 0.0, 0.0);
+    c["inputs"] = json!({"drive_force": {"at": [0.0, 1.0, 1.01, 2.0, 2.01], "value": [0.0, 0.0, 3000.0, 3000.0, 0.0]}});
+    let r = run(scenario(vec![c]));
+    assert!(r.vehicles[0].rest_pose[0] > 1.0, "moved {} m", r.vehicles[0].rest_pose[0]);
+}
