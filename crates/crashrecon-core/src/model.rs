@@ -269,6 +269,8 @@ pub struct Model {
     pub options: Options,
     /// Terrain under 3D vehicles (the road plane unless the spec gives one).
     pub terrain: Terrain,
+    /// Whether any vehicle uses the 3D model (planar-only runs skip the 3D stages' checks).
+    pub any_3d: bool,
 }
 
 impl Model {
@@ -503,6 +505,7 @@ impl Model {
             None => Terrain::road_plane(road.gravity_w, road.grade_cos),
         };
         Ok(Model {
+            any_3d: vehicles.iter().any(|v| v.body3d.is_some()),
             vehicles,
             obstacles,
             road,

@@ -320,6 +320,9 @@ impl<'m> Simulation<'m> {
             h.wheel_steer.push(w.wheels.map(|x| x.steer));
             h.wheel_spin.push(vs.spin);
             // 3D vehicles: the body's roll, pitch, CG height and spring travels
+            if !model.any_3d {
+                continue;
+            }
             if let (Some(b3), Some(s3)) = (&veh.body3d, &vs.body3d) {
                 let (roll, pitch) = b3.roll_pitch(s3);
                 h.roll.push(roll);

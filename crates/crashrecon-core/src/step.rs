@@ -340,6 +340,9 @@ pub fn integrate(model: &Model, state: &mut State, ws: &Workspace) -> Option<usi
 /// After contact detection and impulses: carry the footprint velocity changes of 3D
 /// vehicles to their bodies (`vehicle3d.rs`).
 pub fn carry_impulses(model: &Model, state: &mut State) {
+    if !model.any_3d {
+        return;
+    }
     for (veh, vs) in model.vehicles.iter().zip(&mut state.vehicles) {
         if let Some(b3) = &veh.body3d {
             vehicle3d::stage_carry_impulses(b3, vs);
