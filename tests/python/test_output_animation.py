@@ -143,3 +143,25 @@ def test_page_script_runs_and_responds_to_controls(tmp_path):
     assert out["end"].startswith("t = 0.00 s")
     assert "Chevelle" in out["hud"] and "km/h" in out["hud"]
     assert out["calls"] > 500
+
+
+def test_a_planar_page_carries_no_3d_view_and_a_3d_case_page_carries_three_js_inline(tmp_path):
+    _, html = page(tmp_path)
+    assert "crashreconView3d(" in html and 'id="stage3d"' not in html and "THREE" not in html
+    from crashrecon.case import load_case
+    from crashrecon.compile import compile_case
+    from crashrecon.engine import simulate
+
+    example = Path(__file__).resolve().parents[2] / "examples" / "3d" / "run-off-road.yaml"
+    spec = compile_case(load_case(example))
+    result = simulate(spec)
+    html3d = write_animation_html(tmp_path / "a3d.html", spec, result).read_text(encoding="utf-8")
+    assert 'id="stage3d"' in html3d and "Three.js Authors" in html3d
+    assert not re.search(r"<script[^>]+src=", html3d) and "//cdn" not in html3d
+    data = json.loads(DATA_RE.search(html3d).group(1))
+    v = data["view3d"]["vehicles"][0]
+    assert v["is3d"] and len(v["z"]) == len(data["t"])
+    # heights in mm, angles in 1e-4 rad, as the 2D frames
+    assert v["z"][0] == round(result.history["heave"][0][0] * 1000)
+    assert max(abs(r) for r in v["roll"]) / 1e4 == pytest.approx(np.max(np.abs(result.history["roll"][0])), abs=0.02)
+    assert data["view3d"]["terrain"]["kind"] == "grid"

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Mapping, Sequence
 from html import escape
 from pathlib import Path
@@ -23,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from .animation3d import needs_view3d, view3d_data, view3d_html
 from .atomic import write_text_atomic
 from .resultdoc import case_name, partner_label, to_jsonable, vehicle_names
 from .scene import evidence_geometry, primary_impacts, vehicle_color, vehicle_shapes
@@ -184,6 +186,7 @@ def animation_data(
             drawn_evidence.append({"kind": kind, "vehicle": item.get("vehicle"),
                                    "points": _points(item["points"])})
 
+    view3d = view3d_data(spec, result, keep, recorded) if needs_view3d(spec) else None
     road = spec.get("road") or {}
     subtitle = []
     status = str(_attr(result, "status", "") or "").replace("_", " ")
@@ -204,6 +207,7 @@ def animation_data(
         "obstacles": [{"name": obstacle_names[j], "polygon": _points(o.get("polygon") or [])}
                       for j, o in enumerate(spec.get("obstacles") or [])],
         "evidence": drawn_evidence,
+        **({"view3d": view3d} if view3d is not None else {}),
     })
 
 
@@ -212,10 +216,24 @@ def render_animation_html(data: Mapping[str, Any]) -> str:
     # JSON inside <script>: "</" must not appear; "\/" is a valid JSON escape for "/"
     payload = json.dumps(data, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
     payload = payload.replace("</", "<\\/")
-    return (
-        _TEMPLATE.replace("__TITLE__", escape(str(data.get("title", "crashrecon"))))
-        .replace("__DATA__", payload)
-    )
+    has3d = "view3d" in data
+    parts = {
+        "TITLE": escape(str(data.get("title", "crashrecon"))),
+        "STAGE3D": _STAGE3D if has3d else "",
+        "VIEW3D": view3d_html() if has3d else "",
+        "DATA": payload,
+    }
+    # one pass, so that no inserted text (a title, three.js) is searched for placeholders
+    return re.sub(r"__(TITLE|STAGE3D|VIEW3D|DATA)__", lambda m: parts[m.group(1)], _TEMPLATE)
+
+
+# the 3D view's panel (cases with a 3D vehicle or a terrain; animation3d.py, view3d.js)
+_STAGE3D = """<div id="stage3d" style="position:relative;height:420px;margin:6px 16px;border:1px solid var(--line);
+  border-radius:6px;overflow:hidden" aria-label="3D view: drag to orbit, wheel to zoom"></div>
+<div class="controls"><label class="opt"><input type="checkbox" id="follow3d" checked> 3D view follows the
+  first vehicle</label><span class="help" style="padding:0">3D view: drag to orbit, wheel to zoom; body
+  boxes with roll and pitch on the terrain.</span></div>
+"""
 
 
 def write_animation_html(
@@ -291,7 +309,7 @@ _TEMPLATE = r"""<!DOCTYPE html>
   <label class="opt"><input type="checkbox" id="showPaths" checked> paths</label>
   <button id="reset" title="fit the view (double-click)">fit view</button>
 </div>
-<div class="help">Wheel: zoom · drag: pan · double-click: fit · space: play/pause · &larr;/&rarr;: step ·
+__STAGE3D__<div class="help">Wheel: zoom · drag: pan · double-click: fit · space: play/pause · &larr;/&rarr;: step ·
   Home: start.
   X east, Y north, metres; times in seconds of simulation.</div>
 <script type="application/json" id="crashrecon-data">__DATA__</script>
@@ -348,6 +366,20 @@ _TEMPLATE = r"""<!DOCTYPE html>
   (function pad() { var cx = (box.x0 + box.x1) / 2, cy = (box.y0 + box.y1) / 2;
     var w = Math.max(box.x1 - box.x0, 10) * 1.1 + 2, h = Math.max(box.y1 - box.y0, 10) * 1.1 + 2;
     box = { x0: cx - w / 2, x1: cx + w / 2, y0: cy - h / 2, y1: cy + h / 2 }; })();
+
+  // the terrain grid as an image, one pixel per node (row 0 at the bottom)
+  var terrainImage = null;
+  if (D.view3d && D.view3d.terrain.kind === "grid") (function () {
+    var tg = D.view3d.terrain, img = document.createElement("canvas");
+    img.width = tg.nx; img.height = tg.ny;
+    var g = img.getContext("2d"), px = g.createImageData(tg.nx, tg.ny), lo = Infinity, hi = -Infinity;
+    tg.h.forEach(function (a) { lo = Math.min(lo, a); hi = Math.max(hi, a); });
+    for (var j = 0; j < tg.ny; j++) for (var i = 0; i < tg.nx; i++) {
+      var u = hi > lo ? (tg.h[j * tg.nx + i] - lo) / (hi - lo) : 0.5, o = 4 * ((tg.ny - 1 - j) * tg.nx + i);
+      px.data[o] = 107 + u * 93; px.data[o + 1] = 143 + u * 42; px.data[o + 2] = 78 + u * 60; px.data[o + 3] = 255;
+    }
+    g.putImageData(px, 0, 0); terrainImage = img;
+  })();
 
   // view transform: screen = (world - centre) * scale, Y up
   var view = { cx: 0, cy: 0, scale: 1 }, dpr = window.devicePixelRatio || 1, cssW = 800, cssH = 500;
@@ -435,6 +467,7 @@ _TEMPLATE = r"""<!DOCTYPE html>
 
   function draw() {
     var t = time;
+    if (window.crashreconView3d) window.crashreconView3d(t);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, cssW, cssH); ctx.fillStyle = "#fbfbf8"; ctx.fillRect(0, 0, cssW, cssH);
     // grid
@@ -444,6 +477,14 @@ _TEMPLATE = r"""<!DOCTYPE html>
     for (var gx = gx0; gx <= wx(cssW); gx += step) { ctx.moveTo(sx(gx), 0); ctx.lineTo(sx(gx), cssH); }
     for (var gy = gy0; gy <= wy(0); gy += step) { ctx.moveTo(0, sy(gy)); ctx.lineTo(cssW, sy(gy)); }
     ctx.stroke();
+    // terrain heights (3D cases): shaded cells, low green to high sand, under everything
+    if (terrainImage) {
+      var tg = D.view3d.terrain;
+      ctx.globalAlpha = 0.55; ctx.imageSmoothingEnabled = true;
+      ctx.drawImage(terrainImage, sx(tg.origin[0] - tg.spacing[0] / 2), sy(tg.origin[1] + (tg.ny - 0.5) * tg.spacing[1]),
+                    tg.nx * tg.spacing[0] * view.scale, tg.ny * tg.spacing[1] * view.scale);
+      ctx.globalAlpha = 1;
+    }
     // friction zones and obstacles
     D.zones.forEach(function (z) {
       if (z.polygon.length < 3) return;
@@ -630,6 +671,6 @@ _TEMPLATE = r"""<!DOCTYPE html>
   resize(); setTime(t0);
 })();
 </script>
-</body>
+__VIEW3D__</body>
 </html>
 """

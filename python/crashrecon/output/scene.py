@@ -273,6 +273,23 @@ def _draw_layers(ax: Any, scene: "_SceneInputs", labels: bool = True) -> dict[st
     impact_extent: list[np.ndarray] = []
     handles: list[Any] = []
 
+    # terrain heights (3D cases): shaded under everything, with 0.5 m contours
+    grid = (spec.get("terrain") or {}).get("grid")
+    if grid:
+        z = np.asarray(grid["heights"], dtype=float)
+        x0, y0 = grid["origin"]
+        dx, dy = grid["spacing"]
+        extent_xy = (x0 - dx / 2, x0 + (z.shape[1] - 0.5) * dx, y0 - dy / 2, y0 + (z.shape[0] - 0.5) * dy)
+        from matplotlib.colors import LinearSegmentedColormap
+
+        ground = LinearSegmentedColormap.from_list("ground", ["#6b8f4e", "#c8b98a"])  # low grass to high sand
+        ax.imshow(z, origin="lower", extent=extent_xy, cmap=ground, alpha=0.4, zorder=0.5,
+                  interpolation="bilinear", aspect="auto")
+        if z.max() - z.min() >= 0.5:
+            xs, ys = x0 + dx * np.arange(z.shape[1]), y0 + dy * np.arange(z.shape[0])
+            levels = np.arange(math.floor(z.min() / 0.5) * 0.5, z.max() + 0.5, 0.5)
+            ax.contour(xs, ys, z, levels=levels, colors="#57534e", linewidths=0.5, alpha=0.6, zorder=0.6)
+
     # friction zones and obstacles
     road = spec.get("road") or {}
     zone_boxes: list[np.ndarray] = []
