@@ -50,13 +50,13 @@ for module in (crashrecon, _core):
 print(f"engine {engine.version()} from {Path(_core.__file__).name}")
 EOF
 t2=$(date +%s)
-for case in "$root"/examples/*.yaml; do
+for case in "$root"/examples/*.yaml "$root"/examples/3d/*.yaml; do
   name=$(basename "$case" .yaml)
   "$work/venv/bin/crashrecon" simulate "$case" -o "$work/out/$name" > /dev/null \
     || { say "example failed from the wheel: $case"; exit 1; }
   for file in result.json timeseries.csv scene.png animation.html; do
     [ -s "$work/out/$name/$file" ] || { say "$case: $file not written"; exit 1; }
   done
-  say "ok from the wheel: examples/$name.yaml"
+  say "ok from the wheel: ${case#"$root"/}"
 done
 say "examples from the wheel in $(elapsed "$t2"); wheel step $(elapsed "$t0") in all"
