@@ -20,14 +20,16 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import TYPE_CHECKING, Annotated, Any, Optional
 
-import numpy as np
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from .case_fields import CoordinatePoint, Q, _errors, _fail as _field_error, _Model
 from .errors import CaseError, Problem
 from .units import describe_value
+
+if TYPE_CHECKING:  # numpy is imported where a terrain is read: `crashrecon check` stays light
+    import numpy as np
 
 #: Most grid nodes per side (the core's `MAX_GRID_NODES_PER_SIDE`).
 MAX_NODES_PER_SIDE = 4096
@@ -100,6 +102,8 @@ def _fail(message: str, source: Optional[str]) -> CaseError:
 
 def read_ascii_grid(path: Path) -> tuple[tuple[float, float], tuple[float, float], np.ndarray]:
     """An ESRI ASCII grid: (origin of node [0][0], spacing, heights rows from south)."""
+    import numpy as np
+
     lines = path.read_text().split("\n")
     header: dict[str, float] = {}
     k = 0
@@ -131,6 +135,8 @@ def read_ascii_grid(path: Path) -> tuple[tuple[float, float], tuple[float, float
 
 
 def _nodes(xmin: float, xmax: float, ymin: float, ymax: float, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    import numpy as np
+
     nx = int(math.floor((xmax - xmin) / spacing)) + 1
     ny = int(math.floor((ymax - ymin) / spacing)) + 1
     if max(nx, ny) > MAX_NODES_PER_SIDE:
@@ -140,6 +146,8 @@ def _nodes(xmin: float, xmax: float, ymin: float, ymax: float, spacing: float) -
 
 def _fill_nearest(z: np.ndarray) -> np.ndarray:
     """Nodes without data (NaN) take the nearest node's height."""
+    import numpy as np
+
     missing = np.isnan(z)
     if not missing.any():
         return z
@@ -153,6 +161,8 @@ def _fill_nearest(z: np.ndarray) -> np.ndarray:
 
 def rasterize_mesh(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> tuple[tuple[float, float], tuple[float, float], np.ndarray]:
     """The highest triangle above each node of a grid over the mesh's plan extent."""
+    import numpy as np
+
     xs, ys = _nodes(vertices[:, 0].min(), vertices[:, 0].max(), vertices[:, 1].min(), vertices[:, 1].max(), spacing)
     z = np.full((ys.size, xs.size), np.nan)
     x0, y0 = xs[0], ys[0]
@@ -181,6 +191,8 @@ def rasterize_mesh(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> t
 
 def resample_points(points: np.ndarray, spacing: float) -> tuple[tuple[float, float], tuple[float, float], np.ndarray]:
     """Linear interpolation of a point cloud (x, y, z) onto a grid over its plan extent."""
+    import numpy as np
+
     from scipy.interpolate import griddata
 
     xs, ys = _nodes(points[:, 0].min(), points[:, 0].max(), points[:, 1].min(), points[:, 1].max(), spacing)
@@ -191,6 +203,8 @@ def resample_points(points: np.ndarray, spacing: float) -> tuple[tuple[float, fl
 
 def load_terrain_file(path: Path, spacing: float) -> tuple[tuple[float, float], tuple[float, float], np.ndarray]:
     """Read a terrain file as (origin, spacing, heights[j][i]) in the file's coordinates."""
+    import numpy as np
+
     suffix = path.suffix.lower()
     if suffix == ".asc":
         return read_ascii_grid(path)
