@@ -176,6 +176,8 @@ pub struct Work3d {
     pub body_load: f64,
     /// Each wheel's direction in the terrain's tangent plane (zero where undefined).
     pub wheel_dir_w: [Vec3; 4],
+    /// World angular velocity of the state these values were computed from, rad/s.
+    pub omega_w: Vec3,
 }
 
 fn positive(field: &str, v: f64) -> Result<f64, ModelError> {
@@ -373,7 +375,9 @@ impl Body3d {
     /// travels of `w3` and returns the normal loads N (FL, FR, RL, RR).
     pub fn corner_loads(&self, s: &Body3dState, terrain: &Terrain, w3: &mut Work3d) -> [f64; 4] {
         let b = &s.body;
-        let omega_w = b.orientation.rotate(b.angular_velocity_b(&self.mass));
+        let omega_w = self.angular_velocity_w(s);
+        // kept for the body contact and the integration of this step (same state)
+        w3.omega_w = omega_w;
         let mut spring = [0.0; 4];
         let mut spring_rate = [0.0; 4];
         let mut elastic = [0.0; 4];
@@ -408,12 +412,24 @@ impl Body3d {
         load
     }
 
-    /// Body–ground contact: adds the forces of the box points on the terrain to `w3`.
+    /// Body–ground contact: adds the forces of the box points on the terrain to `w3` (after
+    /// `corner_loads` of the same state, which leaves its angular velocity in `w3`).
     pub fn body_contact(&self, s: &Body3dState, terrain: &Terrain, w3: &mut Work3d) {
         let b = &s.body;
-        let omega_w = b.orientation.rotate(b.angular_velocity_b(&self.mass));
+        let omega_w = w3.omega_w;
         w3.body_load = 0.0;
+        // on the road plane n·p = 0 a point is clear of the ground where n·X + (Rᵀn)·q ≥ 0:
+        // one dot product per point before any rotation
+        let plane = match terrain {
+            Terrain::Plane { normal } => Some((normal.dot(b.position_w), b.orientation.unrotate(*normal))),
+            Terrain::Grid(_) => None,
+        };
         for q in &self.body_points_b {
+            if let Some((height, normal_b)) = plane {
+                if height + normal_b.dot(*q) >= 0.0 {
+                    continue;
+                }
+            }
             let arm = b.orientation.rotate(*q);
             let p = b.position_w + arm;
             let tp = terrain.at(p.x, p.y);
@@ -433,14 +449,16 @@ impl Body3d {
         }
     }
 
-    /// Advance the body by dt under the forces of `w3` and gravity.
-    pub fn integrate(&self, s: &mut Body3dState, w3: &Work3d, dt: f64) {
+    /// Advance the body by dt under the forces of `w3` (computed from this state, whose
+    /// angular velocity `w3.omega_w` holds) and gravity; returns the new world angular velocity.
+    pub fn integrate(&self, s: &mut Body3dState, w3: &Work3d, dt: f64) -> Vec3 {
         let m = self.mass.mass;
         let force = w3.force_w + Vec3::new(0.0, 0.0, -m * G);
-        let omega = self.angular_velocity_w(s);
         s.body.step(&self.mass, force, w3.torque_w, dt);
         s.accel_w = force * (1.0 / m);
-        s.angular_accel = (self.angular_velocity_w(s) - omega).norm() / dt;
+        let omega = self.angular_velocity_w(s);
+        s.angular_accel = (omega - w3.omega_w).norm() / dt;
+        omega
     }
 
     /// World angular velocity ω, rad/s.
@@ -451,6 +469,11 @@ impl Body3d {
     /// The footprint (planar) pose and velocities of the body; the heading is unwrapped
     /// from `previous_heading`.
     pub fn footprint(&self, s: &Body3dState, previous_heading: f64) -> Footprint {
+        self.footprint_with(s, previous_heading, self.angular_velocity_w(s))
+    }
+
+    /// `footprint` with the state's world angular velocity already known.
+    fn footprint_with(&self, s: &Body3dState, previous_heading: f64, omega_w: Vec3) -> Footprint {
         let b = &s.body;
         let ex = b.orientation.rotate(Vec3::new(1.0, 0.0, 0.0));
         let yaw = ex.y.atan2(ex.x);
@@ -464,7 +487,7 @@ impl Body3d {
             position_w: Vec2::new(b.position_w.x, b.position_w.y),
             heading: previous_heading + turn,
             velocity_w: Vec2::new(b.velocity_w.x, b.velocity_w.y),
-            yaw_rate: self.angular_velocity_w(s).z,
+            yaw_rate: omega_w.z,
         }
     }
 
@@ -645,11 +668,10 @@ pub(crate) fn stage_integrate(veh: &Vehicle, b3: &Body3d, vs: &mut VehicleState,
     if vs.at_rest {
         return true;
     }
-    b3.integrate(&mut s3, w3, dt);
-    let fp = b3.footprint(&s3, vs.heading);
+    let omega_w = b3.integrate(&mut s3, w3, dt);
+    let fp = b3.footprint_with(&s3, vs.heading, omega_w);
     let mut spin = vs.spin;
     if veh.has_wheel_spin {
-        let omega_w = b3.angular_velocity_w(&s3);
         for (k, (wheel, ww)) in veh.wheels.iter().zip(&w.wheels).enumerate() {
             if let TireModel::TmEasy(t) = &wheel.tire {
                 // the new contact-point velocity along the wheel (same direction)
