@@ -945,3 +945,23 @@ def test_serve_refuses_a_folder_outside_the_workspace(tmp_path):
     (tmp_path / "elsewhere").mkdir()
     result = CliRunner().invoke(cli.app, ["serve", str(tmp_path / "elsewhere"), "--workspace", str(ws), "--port", "0"])
     assert result.exit_code == 2 and "outside the workspace" in result.output
+
+
+def test_a_3d_case_is_simulated_with_roll_pitch_heave_and_its_terrain_for_the_page(client):
+    heights = [[0.0] * 12 + [0.12] * 8 for _ in range(3)]  # a 12 cm kerb at x = 2 m
+    case = {"schema": "crashrecon/1", "contact": {"enabled": False},
+            "vehicles": [{"name": "car", "mass": "1500 kg", "cg_to_front_axle": "1.2 m", "wheelbase": "2.7 m",
+                          "track_front": "1.5 m", "track_rear": "1.5 m", "cg_height": "0.55 m", "length": "4.5 m",
+                          "width": "1.8 m", "front_overhang": "0.9 m", "dynamics": "3d",
+                          "initial": {"x": "-6 m", "y": "0 m", "heading": "0 deg", "speed": "30 km/h"},
+                          "inputs": {"brake": {"at": ["0 s", "1.5 s"], "value": [0, 1]}}}],
+            "terrain": {"grid": {"origin": ["-10 m", "-10 m"], "spacing": ["1 m", "10 m"], "heights": heights}}}
+    status, _, data = client.post("/api/simulate", {"case": case})
+    assert status == 200, data
+    v = data["result"]["vehicles"][0]
+    assert len(v["roll"]) == len(v["pitch"]) == len(v["heave"]) == len(data["result"]["time"])
+    # the car climbs the kerb: its CG ends 12 cm higher than it started
+    assert v["heave"][0] == pytest.approx(0.55, abs=1e-3) and v["heave"][-1] == pytest.approx(0.67, abs=0.01)
+    assert max(v["pitch"]) > 0.01  # nose down under the braking
+    t = data["result"]["terrain"]
+    assert (t["kind"], t["nx"], t["ny"]) == ("grid", 20, 3) and t["h"][12] == 12  # heights in cm

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["needs_view3d", "view3d_data", "view3d_html"]
+__all__ = ["needs_view3d", "terrain_data", "view3d_data", "view3d_html"]
 
 _VENDOR = Path(__file__).resolve().parents[1] / "data" / "vendor" / "three.min.js"
 _SCRIPT = Path(__file__).with_name("view3d.js")
@@ -38,7 +38,9 @@ def _ints(values: np.ndarray, scale: float) -> list[int]:
     return [int(v) for v in np.rint(scaled)]
 
 
-def _terrain(spec: Mapping[str, Any]) -> dict[str, Any]:
+def terrain_data(spec: Mapping[str, Any]) -> dict[str, Any]:
+    """The spec's terrain for a page: its grid (at most MAX_TERRAIN_NODES per side, heights in
+    cm) or the road plane's unit normal."""
     grid = (spec.get("terrain") or {}).get("grid")
     if grid:
         z = np.asarray(grid["heights"], dtype=float)
@@ -84,7 +86,7 @@ def view3d_data(spec: Mapping[str, Any], result: Any, keep: np.ndarray, recorded
             "pitch": _ints(pitch[i, keep], 1e4) if is3d and pitch is not None else [0] * n_frames,
             "is3d": bool(is3d),
         })
-    return {"terrain": _terrain(spec), "vehicles": vehicles}
+    return {"terrain": terrain_data(spec), "vehicles": vehicles}
 
 
 def view3d_html() -> str:

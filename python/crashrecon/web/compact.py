@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from ..output.animation3d import terrain_data
 from ..output.resultdoc import describe_event, to_jsonable
 
 __all__ = ["MAX_SAMPLES", "compact_result"]
@@ -75,6 +76,8 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
     f_long = np.asarray(history.get("wheel_force_long", np.zeros((len(names), 0, 4))), dtype=float)
     f_lat = np.asarray(history.get("wheel_force_lat", np.zeros((len(names), 0, 4))), dtype=float)
     has_history = len(time) > 0 and pose.ndim == 3 and pose.shape[1] == len(time)
+    # 3D vehicles (dynamics: 3d): roll, pitch and CG height, NaN rows for planar vehicles
+    body3d = {key: np.asarray(history[key], dtype=float) for key in ("roll", "pitch", "heave") if key in history}
 
     vehicles = []
     for i, name in enumerate(names):
@@ -109,6 +112,10 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
                 "wheel_state": bits.tolist(),
                 "wheel_force": [np.rint(np.nan_to_num(force[:, k])).astype(np.int64).tolist() for k in range(4)],
             })
+            if len(body3d) == 3 and np.isfinite(body3d["heave"][i]).all():
+                entry.update({"roll": _round_list(body3d["roll"][i][keep], 4),
+                              "pitch": _round_list(body3d["pitch"][i][keep], 4),
+                              "heave": _round_list(body3d["heave"][i][keep], 3)})
         vehicles.append(entry)
 
     impacts = []
@@ -166,7 +173,7 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
         events.append(item)
 
     # the long lists are plain finite floats already; only the small parts need converting
-    tracks = {"x", "y", "psi", "speed", "yaw_rate", "steer", "wheel_state", "wheel_force"}
+    tracks = {"x", "y", "psi", "speed", "yaw_rate", "steer", "wheel_state", "wheel_force", "roll", "pitch", "heave"}
     vehicles = [{**_short(to_jsonable({k: v for k, v in entry.items() if k not in tracks})),
                  **{k: v for k, v in entry.items() if k in tracks}} for entry in vehicles]
     return {
@@ -183,4 +190,6 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
             "events": events,
             "evidence": evidence,
         })),
+        # the ground under 3D vehicles, drawn shaded under the scene
+        **({"terrain": terrain_data(spec)} if (spec.get("terrain") or {}).get("grid") else {}),
     }

@@ -98,7 +98,36 @@ export function stateAt(result, i, t) {
     steer: v.steer && v.steer.length ? lerp(v.steer) : 0,
     speed: v.speed ? lerp(v.speed) : 0,
     wheelState: v.wheel_state ? v.wheel_state[k] : 0,
+    // 3D vehicles (dynamics: 3d): body roll and pitch, rad, and CG height, m
+    roll: v.roll && v.roll.length ? lerp(v.roll) : null,
+    pitch: v.pitch && v.pitch.length ? lerp(v.pitch) : null,
+    heave: v.heave && v.heave.length ? lerp(v.heave) : null,
   };
+}
+
+// the terrain grid as an image prim (cached on the result's terrain object): one cell per
+// node, square pixels of the finer spacing, at most 1024 px a side
+function terrainPrim(tg) {
+  if (!tg.img) {
+    const src = document.createElement("canvas");
+    src.width = tg.nx; src.height = tg.ny;
+    const g = src.getContext("2d"), px = g.createImageData(tg.nx, tg.ny);
+    let lo = Infinity, hi = -Infinity;
+    tg.h.forEach((a) => { lo = Math.min(lo, a); hi = Math.max(hi, a); });
+    for (let j = 0; j < tg.ny; j++) for (let i = 0; i < tg.nx; i++) {
+      const u = hi > lo ? (tg.h[j * tg.nx + i] - lo) / (hi - lo) : 0.5, o = 4 * ((tg.ny - 1 - j) * tg.nx + i);
+      px.data[o] = 107 + u * 93; px.data[o + 1] = 143 + u * 42; px.data[o + 2] = 78 + u * 60; px.data[o + 3] = 255;
+    }
+    g.putImageData(px, 0, 0);
+    const cell = Math.max(Math.min(tg.spacing[0], tg.spacing[1]), (Math.max(tg.nx * tg.spacing[0], tg.ny * tg.spacing[1])) / 1024);
+    const img = document.createElement("canvas");
+    img.width = Math.max(1, Math.round((tg.nx * tg.spacing[0]) / cell));
+    img.height = Math.max(1, Math.round((tg.ny * tg.spacing[1]) / cell));
+    img.getContext("2d").drawImage(src, 0, 0, img.width, img.height);
+    tg.img = img; tg.cell = cell; tg.href = img.toDataURL("image/png");
+  }
+  const cx = tg.origin[0] + (tg.nx / 2 - 0.5) * tg.spacing[0], cy = tg.origin[1] + (tg.ny / 2 - 0.5) * tg.spacing[1];
+  return { t: "image", img: tg.img, href: tg.href, cx, cy, scale: tg.cell, rot: 0, w: tg.img.width, h: tg.img.height, alpha: 0.45 };
 }
 
 export function pointInPolygon(p, poly) {
@@ -279,6 +308,9 @@ export function buildScene(model, view) {
     if (moving) handles.push({ kind: "underlay-move", data: {}, poly: frame, cursor: "move" });
   }
 
+  // terrain heights of a 3D case: shaded, low grass green to high sand, under the grid
+  if (r && r.terrain && r.terrain.kind === "grid") prims.push(terrainPrim(r.terrain));
+
   // grid
   gridPrims(prims, view);
 
@@ -361,6 +393,11 @@ export function buildScene(model, view) {
     r.vehicles.forEach((v, i) => {
       const st = stateAt(r, i, model.time);
       if (st && model.time > 0) drawVehicle(prims, v, st.pose, st.steer, vehicleColor(i), { lw: 2, fill: true, fillAlpha: 0.5 });
+      if (st && model.time > 0 && st.roll !== null) {
+        const deg = (a) => `${((a * 180) / Math.PI).toFixed(1)}°`;
+        prims.push({ t: "text", p: [st.pose[0], st.pose[1]], dy: 18, s: `roll ${deg(st.roll)} · pitch ${deg(st.pitch)}`,
+          size: 10, color: vehicleColor(i), align: "center", halo: true });
+      }
     });
     n.vehicles.forEach((nv, i) => {
       const v = r.vehicles[i];
