@@ -683,9 +683,10 @@ def markdown(res: dict[str, Any]) -> str:
              "lateral/yaw/roll differences are the comparison).")
     L.append(f"- **Start**: crashrecon starts when LFDM's forward speed first reaches {START_SPEED} m/s "
              "(0.8–1.8 s into the input; LFDM's car has crept a few cm straight ahead by then), from "
-             "LFDM's state at that time (position, heading, speed, course, yaw rate), because a crashrecon "
-             "run whose vehicles are all at rest at t = 0 ends at once (status at_rest after one step): "
-             "the engine's end-of-run test does not look at later steering or speed targets.")
+             "LFDM's state at that time (position, heading, speed, course, yaw rate): LFDM's creep off "
+             "the line comes from its engine and torque converter, which crashrecon does not model. "
+             "(The start was first chosen because of an engine bug, since fixed: a run whose vehicles "
+             "all stood at t = 0 ended after one step even with a speed target still to come.)")
     L.append("- Differences at LFDM's output times (100 Hz): position |Δp|, lateral (Δp across LFDM's "
              "heading), yaw, roll (3D), speed; each **max / RMS** over the run.\n")
     L.append("## Sedan: crashrecon vs LFDM 24-DoF\n")
