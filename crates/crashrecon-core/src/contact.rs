@@ -577,11 +577,8 @@ fn sustain(
     // [`contact_frame`])
     let mut points = [centre; 2];
     let mut count = 1;
-    if let (Some(f), Some(poly)) = (face, geometry::convex_overlap(&scratch.a, &scratch.b)) {
-        if let Some(d) = f.direction(&scratch.a, &scratch.b) {
-            let key = |p: &Vec2| (*p - centre).dot(d);
-            let lo = poly.polygon.iter().map(key).fold(f64::INFINITY, f64::min);
-            let hi = poly.polygon.iter().map(key).fold(f64::NEG_INFINITY, f64::max);
+    if let Some(d) = face.and_then(|f| f.direction(&scratch.a, &scratch.b)) {
+        if let Some((lo, hi)) = geometry::convex_overlap_extent(&scratch.a, &scratch.b, centre, d) {
             if hi - lo > 1e-6 && lo.is_finite() && hi.is_finite() {
                 points = [centre + d * lo, centre + d * hi];
                 count = 2;

@@ -416,6 +416,31 @@ pub fn convex_overlap_summary(a: &[Vec2], b: &[Vec2]) -> Option<OverlapSummary> 
         .flatten()
 }
 
+/// The extent of the overlap polygon of `a` and `b` along the unit direction `d` from
+/// `origin`: (min, max) of (p − origin)·d over its vertices, or `None` where they do not
+/// overlap. The same polygon as [`convex_overlap`], allocation-free when both polygons have
+/// at most [`MAX_STACK_VERTICES`] vertices (sustained contact asks it every step).
+pub fn convex_overlap_extent(a: &[Vec2], b: &[Vec2], origin: Vec2, d: Vec2) -> Option<(f64, f64)> {
+    fn extent(poly: &[Vec2], origin: Vec2, d: Vec2) -> (f64, f64) {
+        let key = |p: &Vec2| (*p - origin).dot(d);
+        let lo = poly.iter().map(key).fold(f64::INFINITY, f64::min);
+        let hi = poly.iter().map(key).fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    }
+    if a.len() <= MAX_STACK_VERTICES && b.len() <= MAX_STACK_VERTICES {
+        let mut bufs = StackBuffers::new();
+        let (poly, tmp, cross) = bufs.split();
+        if let Ok(res) = overlap_core(a, b, poly, tmp, cross) {
+            return res.map(|_| extent(poly.as_slice(), origin, d));
+        }
+    }
+    let (mut poly, mut tmp, mut cross) = (Vec::new(), Vec::new(), Vec::new());
+    overlap_core(a, b, &mut poly, &mut tmp, &mut cross)
+        .ok()
+        .flatten()
+        .map(|_| extent(&poly, origin, d))
+}
+
 /// A fixed-capacity buffer ran full.
 /// One edge of one of two polygons: `of_b` says which polygon, `edge` is the index of its
 /// first vertex (the edge runs from vertex `edge` to vertex `edge + 1`, cyclically).
