@@ -47,6 +47,7 @@ from pydantic import (
     model_validator,
 )
 
+from . import spec_paths
 from .errors import CaseError, Problem, UnitError, VehicleDatabaseError, format_path
 from .units import describe_value, format_number, refuse_bare_angles, to_si
 
@@ -1899,23 +1900,15 @@ def _check_references(data: dict) -> tuple[dict[tuple, int], list[Problem]]:
 # parameter paths
 # --------------------------------------------------------------------------------------
 
-_TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 _NOT_PARAMETERS = {"evidence", "free", "uncertain", "underlay", "schema", "name", "description", "edr", "avoidance"}
 
 
 def parse_parameter_path(path: str) -> tuple:
-    """``"vehicles[0].initial.speed"`` → ``("vehicles", 0, "initial", "speed")``."""
+    """``"vehicles[0].initial.speed"`` → ``("vehicles", 0, "initial", "speed")`` (surrounding
+    whitespace ignored; the grammar is :func:`crashrecon.spec_paths.parse`)."""
     if not isinstance(path, str) or not path.strip():
         raise ValueError("must be a parameter path such as `vehicles[0].initial.speed`")
-    text = path.strip()
-    pos, loc = 0, []
-    while pos < len(text):
-        m = _TOKEN.match(text, pos)
-        if m is None or (pos == 0 and text[0] == "."):
-            raise ValueError(f"cannot read the path at {text[pos:]!r} (expected `name`, `.name` or `[index]`)")
-        loc.append(m.group(1) if m.group(1) is not None else int(m.group(2)))
-        pos = m.end()
-    return tuple(loc)
+    return spec_paths.parse(path.strip())
 
 
 def _quantity_info(annotation: Any, metadata: list | None = None) -> QuantityInfo | None:

@@ -15,6 +15,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from .spec_paths import format as format_path  # ("vehicles", 1, "mass") → vehicles[1].mass
+
 __all__ = [
     "CaseError",
     "CrashreconError",
@@ -100,12 +102,3 @@ class ModelError(CrashreconError):
         super().__init__(f"{field}: {message}" if field else message)
 
 
-def format_path(loc: Iterable[str | int]) -> str:
-    """``("vehicles", 1, "mass")`` → ``vehicles[1].mass``."""
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += f".{part}" if out else str(part)
-    return out

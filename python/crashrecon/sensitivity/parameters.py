@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import spec_paths
 from ..engine import G  # the core's gravity, m/s²
 
 __all__ = [
@@ -53,35 +54,10 @@ __all__ = [
 ]
 
 
-_TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
-
-
-def _parse(path: str) -> tuple:
-    loc, pos = [], 0
-    while pos < len(path):
-        m = _TOKEN.match(path, pos)
-        if m is None:
-            raise ValueError(f"cannot read spec path {path!r} at {path[pos:]!r}")
-        loc.append(m.group(1) if m.group(1) is not None else int(m.group(2)))
-        pos = m.end()
-    return tuple(loc)
-
-
 def spec_value(spec: Any, path: str) -> Any:
-    """The value at dotted ``path`` in a core spec dict; ``None`` where a key is absent."""
-    cur = spec
-    for part in _parse(path):
-        if isinstance(part, int):
-            if not isinstance(cur, list) or part >= len(cur):
-                return None
-            cur = cur[part]
-        else:
-            if not isinstance(cur, dict):
-                return None
-            cur = cur.get(part)
-        if cur is None:
-            return None
-    return cur
+    """The value at dotted ``path`` in a core spec dict; ``None`` where a key is absent
+    (:func:`crashrecon.spec_paths.get`)."""
+    return spec_paths.get(spec, path)
 
 
 # --------------------------------------------------------------------------------------

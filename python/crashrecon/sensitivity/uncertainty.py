@@ -678,8 +678,7 @@ def _speeds_by_simulation(prepared: PreparedCase, parameters: Sequence[Parameter
     particles whose simulation failed (NaN too, counted apart)."""
     import copy
 
-    from .. import engine
-    from .parameters import _parse
+    from .. import engine, spec_paths
 
     uniq, inverse = np.unique(theta, axis=0, return_inverse=True)
     inverse = np.asarray(inverse).reshape(-1)
@@ -692,7 +691,7 @@ def _speeds_by_simulation(prepared: PreparedCase, parameters: Sequence[Parameter
         spec["options"]["record"] = False
         for path, v in zip(paths, row):
             cur: Any = spec
-            loc = _parse(path)
+            loc = spec_paths.parse(path)
             for part in loc[:-1]:
                 cur = cur[part]
                 if cur is None:

@@ -30,6 +30,7 @@ from typing import Any
 
 import yaml
 
+from .. import spec_paths
 from ..case import parameter_kind, parse_parameter_path
 from ..errors import format_path
 from ..units import KINDS, UnitError, to_si
@@ -330,7 +331,6 @@ def header_problem(header: Any) -> str | None:
 
 
 _YAML_AT = re.compile(r"line (\d+), column (\d+)")
-_PATH_PART = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 
 
 def locate_path(text: str, path: str, message: str = "") -> tuple[int, int] | None:
@@ -347,13 +347,12 @@ def locate_path(text: str, path: str, message: str = "") -> tuple[int, int] | No
         return None
     if node is None:
         return None
-    for m in _PATH_PART.finditer(path):
-        key, index = m.group(1), m.group(2)
+    for part in spec_paths.scan(path):
         child = None
-        if key is not None and isinstance(node, yaml.MappingNode):
-            child = next((v for k, v in node.value if isinstance(k, yaml.ScalarNode) and k.value == key), None)
-        elif index is not None and isinstance(node, yaml.SequenceNode) and int(index) < len(node.value):
-            child = node.value[int(index)]
+        if isinstance(part, str) and isinstance(node, yaml.MappingNode):
+            child = next((v for k, v in node.value if isinstance(k, yaml.ScalarNode) and k.value == part), None)
+        elif isinstance(part, int) and isinstance(node, yaml.SequenceNode) and part < len(node.value):
+            child = node.value[part]
         if child is None:
             break
         node = child
