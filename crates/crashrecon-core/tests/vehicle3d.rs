@@ -324,8 +324,8 @@ fn a_car_driven_off_a_2_m_embankment_lands_and_comes_to_rest_on_its_wheels() {
     assert!(r.vehicles[0].rest_pose[0] > 15.0, "rest x {}", r.vehicles[0].rest_pose[0]);
 }
 
-/// Largest |roll| of a J-turn at 25 m/s on μ = 1 with a CG height and track.
-fn j_turn_max_roll(cg_height: f64, track: f64) -> f64 {
+/// Largest |roll| of a J-turn at 25 m/s on μ = 1 with a CG height and track, and the run.
+fn j_turn(cg_height: f64, track: f64) -> (f64, SimResult) {
     let mut c = car3d(25.0, cg_height, track, 30_000.0, 3000.0);
     c["body3d"]["body_height"] = json!(cg_height + 0.8);
     // anti-roll bars for a roll gradient of a passenger car (about 5 °/g)
@@ -333,10 +333,10 @@ fn j_turn_max_roll(cg_height: f64, track: f64) -> f64 {
     c["body3d"]["rear"]["anti_roll_rate"] = json!(10_000.0);
     c["inputs"] = json!({"steer": {"at": [0.0, 0.3, 0.5], "value": [0.0, 0.0, 0.3]}});
     let mut s = scenario(c, 1.0);
-    s["options"]["t_max"] = json!(6.0);
+    s["options"]["t_max"] = json!(20.0);
     let r = run(s);
     assert!(r.status != Status::NumericalFailure);
-    r.history.vehicles[0].roll.iter().fold(0.0_f64, |a, &b| a.max(b.abs()))
+    (r.history.vehicles[0].roll.iter().fold(0.0_f64, |a, &b| a.max(b.abs())), r)
 }
 
 #[test]
@@ -344,10 +344,17 @@ fn a_j_turn_rolls_a_car_whose_static_stability_factor_is_below_mu_and_not_one_ab
     // static stability factor t / 2h against the tires' μ = 1: 0.72 rolls over, 1.6 does not
     // (with this roll stiffness the J-turn's threshold lies between SSF 1.15 and 1.25: the
     // roll overshoot of the step steer tips cars somewhat above SSF = μ)
-    let high = j_turn_max_roll(0.9, 1.3);
-    let low = j_turn_max_roll(0.5, 1.6);
+    let (high, rolled) = j_turn(0.9, 1.3);
+    let (low, upright) = j_turn(0.5, 1.6);
     assert!(high > std::f64::consts::FRAC_PI_2, "SSF 0.72: max roll {high} rad");
     assert!(low < 0.2, "SSF 1.6: max roll {low} rad");
+    // the rolled car tumbles to rest on its side or roof (body–ground contact), the other on its wheels
+    assert_eq!(rolled.status, Status::AtRest);
+    let last_roll = rolled.history.vehicles[0].roll.last().copied().unwrap();
+    let (roll_end, pitch_end) = (last_roll.abs(), rolled.history.vehicles[0].pitch.last().unwrap().abs());
+    assert!(roll_end > 1.2 || pitch_end > 1.2, "rolled car rests at roll {last_roll}, pitch {pitch_end}");
+    // (the other, unbraked, spins out and rolls on upright)
+    assert!(upright.history.vehicles[0].roll.last().unwrap().abs() < 0.05);
 }
 
 #[test]
