@@ -3,6 +3,8 @@ regular height grid, which the core interpolates bilinearly
 (`crates/crashrecon-core/src/terrain.rs`).
 
 A terrain comes from one of:
+- `shapes`: the usual primitives (crown, bank, kerb, ditch, ramp) about a straight road
+  axis, their heights added on a grid (`TerrainShapes`);
 - `grid`: a plain YAML grid for small cases (origin, spacing, rows of heights along X, the
   rows going along Y);
 - `file`: an ESRI ASCII grid (`.asc`, the plain raster format GIS tools export), a triangle
@@ -20,7 +22,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Optional
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Optional
 
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
@@ -78,10 +80,100 @@ class TerrainGrid(_Model):
         return self
 
 
+PRIMITIVE_KINDS = ("crown", "bank", "kerb", "ditch", "ramp")
+
+
+class TerrainPrimitive(_Model):
+    """One shape of a terrain built from primitives, relative to the road `axis` (a straight
+    line; `offset` is the distance to its left, + left of the direction from `from` to `to`;
+    `at` the distance along it from `from`): `crown` (parabolic camber of `height` at the axis
+    falling to 0 at ±`width`/2), `bank` (a cross-slope of `angle`, rising to the left), `kerb`
+    (a step of `height` beyond `offset`, away from the axis, over a ramp of `width`), `ditch`
+    (a V of `depth` and top `width` centred at `offset`), `ramp` (a rise of `height` over
+    `length` from `at` along the axis, held after it). Heights add up."""
+
+    kind: Literal["crown", "bank", "kerb", "ditch", "ramp"] = Field(description="The shape.")
+    offset: Q("length", ge=-1e4, le=1e4) = Field(0.0, description="Distance left of the axis (kerb, ditch).")
+    at: Q("length", ge=-1e4, le=1e4) = Field(0.0, description="Distance along the axis from `from` (ramp).")
+    height: Q("length", ge=-100, le=100) = Field(0.0, description="Height (crown, kerb, ramp).")
+    depth: Q("length", ge=0, le=100) = Field(0.0, description="Depth (ditch).")
+    width: Q("length", ge=0, le=1e3) = Field(0.0, description="Width (crown: the carriageway; kerb: its ramp, 0 = a step of one grid cell; ditch: at the top).")
+    length: Q("length", ge=0, le=1e4) = Field(0.0, description="Length (ramp; 0 = a step of one grid cell).")
+    angle: Q("angle", gt=-math.pi / 4, lt=math.pi / 4) = Field(0.0, description="Cross-slope (bank), + rising to the left.")
+
+    @model_validator(mode="after")
+    def _needs(self):
+        need = {"crown": ("width",), "ditch": ("width", "depth")}.get(self.kind, ())
+        missing = [n for n in need if getattr(self, n) <= 0]
+        if missing:
+            raise _errors([((n,), f"must be > 0 for `kind: {self.kind}`", None) for n in missing], "TerrainPrimitive")
+        return self
+
+
+class TerrainShapes(_Model):
+    """A terrain built from primitives on a grid over `min` … `max` at `spacing`."""
+
+    min: CoordinatePoint = Field(description="Grid corner with the smallest X and Y.")
+    max: CoordinatePoint = Field(description="Grid corner with the largest X and Y.")
+    spacing: Q("length", gt=0, le=100) = Field(0.25, description="Grid spacing.")
+    axis_from: CoordinatePoint = Field((0.0, 0.0), alias="from", description="Start of the road axis.")
+    axis_to: CoordinatePoint = Field((1.0, 0.0), alias="to", description="A second point of the road axis (its direction).")
+    items: list[TerrainPrimitive] = Field(min_length=1, description="The shapes, heights added.")
+
+    @model_validator(mode="after")
+    def _box(self):
+        errors = []
+        if not (self.max[0] > self.min[0] and self.max[1] > self.min[1]):
+            errors.append((("max",), "must be above `min` in both X and Y", None))
+        if math.hypot(self.axis_to[0] - self.axis_from[0], self.axis_to[1] - self.axis_from[1]) < 1e-6:
+            errors.append((("to",), "must differ from `from` (the axis needs a direction)", None))
+        if not errors:
+            n = [math.floor((self.max[k] - self.min[k]) / self.spacing) + 1 for k in (0, 1)]
+            if max(n) > MAX_NODES_PER_SIDE:
+                errors.append((("spacing",), f"gives {n[0]} x {n[1]} nodes; at most {MAX_NODES_PER_SIDE} per side: give a larger spacing", None))
+        if errors:
+            raise _errors(errors, "TerrainShapes")
+        return self
+
+
+def primitive_heights(t: TerrainShapes) -> tuple[tuple[float, float], tuple[float, float], "np.ndarray"]:
+    """The grid (origin, spacing, heights[j][i]) of a terrain built from primitives."""
+    import numpy as np
+
+    xs = t.min[0] + t.spacing * np.arange(math.floor((t.max[0] - t.min[0]) / t.spacing) + 1)
+    ys = t.min[1] + t.spacing * np.arange(math.floor((t.max[1] - t.min[1]) / t.spacing) + 1)
+    gx, gy = np.meshgrid(xs, ys)
+    ax, ay = t.axis_from
+    dx, dy = t.axis_to[0] - ax, t.axis_to[1] - ay
+    norm = math.hypot(dx, dy)
+    ex, ey = dx / norm, dy / norm
+    along = (gx - ax) * ex + (gy - ay) * ey
+    left = -(gx - ax) * ey + (gy - ay) * ex  # + to the left of the axis direction
+    z = np.zeros_like(gx)
+    cell = t.spacing
+    for p in t.items:
+        if p.kind == "crown":
+            u = np.clip(2.0 * np.abs(left) / p.width, 0.0, 1.0)
+            z += p.height * (1.0 - u * u)
+        elif p.kind == "bank":
+            z += math.tan(p.angle) * left
+        elif p.kind == "kerb":
+            # beyond the offset, away from the axis (the side the offset lies on)
+            side = 1.0 if p.offset >= 0 else -1.0
+            beyond = side * (left - p.offset)
+            z += p.height * np.clip(beyond / max(p.width, cell) + 0.5, 0.0, 1.0)
+        elif p.kind == "ditch":
+            z -= p.depth * np.clip(1.0 - 2.0 * np.abs(left - p.offset) / p.width, 0.0, 1.0)
+        elif p.kind == "ramp":
+            z += p.height * np.clip((along - p.at) / max(p.length, cell), 0.0, 1.0)
+    return (float(xs[0]), float(ys[0])), (cell, cell), z
+
+
 class Terrain(_Model):
-    """The ground under 3D vehicles: a `grid` or a `file` (see the module text)."""
+    """The ground under 3D vehicles: a `grid`, a `file` or `shapes` (see the module text)."""
 
     grid: Optional[TerrainGrid] = Field(None, description="A plain height grid.")
+    shapes: Optional[TerrainShapes] = Field(None, description="Primitives (crown, bank, kerb, ditch, ramp) about a road axis, on a grid.")
     file: Optional[TerrainPath] = Field(None, description="An ESRI ASCII grid (.asc), a mesh (.obj, .ply, .stl, .off) or a point cloud (.las, .laz), relative to the case file.")
     spacing: Optional[Q("length", gt=0, le=100)] = Field(None, description="Grid spacing a mesh or point cloud is resampled to (default 0.5 m).")
     offset: CoordinatePoint = Field((0.0, 0.0), description="The scene origin in the file's coordinates (scene = file - offset).")
@@ -89,8 +181,8 @@ class Terrain(_Model):
 
     @model_validator(mode="after")
     def _one(self):
-        if (self.grid is None) == (self.file is None):
-            raise _errors([((), "give exactly one of `grid` or `file`", None)], "Terrain")
+        if sum(x is not None for x in (self.grid, self.file, self.shapes)) != 1:
+            raise _errors([((), "give exactly one of `grid`, `file` or `shapes`", None)], "Terrain")
         if self.spacing is not None and (self.file is None or not self.file.lower().endswith(MESH_SUFFIXES + CLOUD_SUFFIXES)):
             raise _errors([(("spacing",), "is only used with a mesh or point-cloud `file`", None)], "Terrain")
         return self
@@ -236,6 +328,9 @@ def terrain_spec(t: Terrain, source: Optional[str]) -> dict[str, Any]:
         return {"grid": {"origin": [float(t.grid.origin[0]), float(t.grid.origin[1])],
                          "spacing": [float(t.grid.spacing[0]), float(t.grid.spacing[1])],
                          "heights": [[float(h) for h in row] for row in t.grid.heights]}}
+    if t.shapes is not None:
+        origin, step, z = primitive_heights(t.shapes)
+        return {"grid": {"origin": list(origin), "spacing": list(step), "heights": z.tolist()}}
     assert t.file is not None
     path = Path(t.file)
     if not path.is_absolute() and source:

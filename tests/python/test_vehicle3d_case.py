@@ -240,3 +240,35 @@ def test_the_run_off_road_example_crosses_the_kerb_rolls_on_the_embankment_and_r
     # stands higher than on the road, by at least half the kerb's 12 cm
     on_verge = h["pose"][0][:, 1] > -5.5
     assert np.max(heave[on_verge]) > 0.55 + 0.06
+
+
+def test_terrain_primitives_build_the_crown_kerb_ditch_and_ramp_they_describe():
+    shapes = {"min": ["-10 m", "-12 m"], "max": ["60 m", "8 m"], "spacing": "0.5 m", "from": ["0 m", "0 m"], "to": ["10 m", "0 m"],
+              "items": [{"kind": "crown", "width": "7 m", "height": "8 cm"},
+                        {"kind": "kerb", "offset": "-3.5 m", "height": "12 cm"},
+                        {"kind": "ditch", "offset": "-7 m", "depth": "1 m", "width": "3 m"},
+                        {"kind": "ramp", "at": "30 m", "length": "5 m", "height": "0.5 m"}]}
+    grid = compile_case(parse(case(car(dynamics="3d"), terrain={"shapes": shapes})))["terrain"]["grid"]
+    z = np.array(grid["heights"])
+    assert grid["origin"] == [-10.0, -12.0] and grid["spacing"] == [0.5, 0.5]
+
+    def at(x, y):
+        return z[int(round((y + 12) / 0.5)), int(round((x + 10) / 0.5))]
+
+    assert at(0, 0) == pytest.approx(0.08)  # crown on the axis
+    assert at(0, 3.0) == pytest.approx(0.08 * (1 - (6 / 7) ** 2))  # parabola, 0.5 m from the edge
+    assert at(0, -3.5) == pytest.approx(0.06)  # half-way up the kerb's one-cell ramp
+    assert at(0, -5.0) == pytest.approx(0.12)  # on the verge beyond the kerb
+    assert at(0, -7.0) == pytest.approx(0.12 - 1.0)  # the ditch's bottom
+    assert at(45, 0) == pytest.approx(0.58)  # after the ramp
+
+
+def test_terrain_primitives_refuse_a_crown_without_width_and_a_degenerate_axis():
+    box = {"min": ["0 m", "0 m"], "max": ["10 m", "10 m"]}
+    with pytest.raises(CaseError) as err:
+        parse(case(car(dynamics="3d"), terrain={"shapes": {**box, "items": [{"kind": "crown", "height": "5 cm"}]}}))
+    assert err.value.paths == ["terrain.shapes.items[0].width"]
+    with pytest.raises(CaseError) as err:
+        parse(case(car(dynamics="3d"), terrain={"shapes": {**box, "from": ["1 m", "1 m"], "to": ["1 m", "1 m"],
+                                                           "items": [{"kind": "bank", "angle": "2 deg"}]}}))
+    assert err.value.paths == ["terrain.shapes.to"]
