@@ -43,6 +43,17 @@ impl VehicleState {
         self.velocity_w.unrotate_sc(sin, cos)
     }
 
+    /// Put the vehicle at rest: planar velocities, acceleration, wheel spins and dynamic tire
+    /// forces zero (a 3D body's velocities are zeroed by `vehicle3d.rs`).
+    pub fn come_to_rest(&mut self) {
+        self.velocity_w = Vec2::ZERO;
+        self.yaw_rate = 0.0;
+        self.accel_b = Vec2::ZERO;
+        self.spin = [0.0; 4];
+        self.tire_force = [[0.0; 2]; 4];
+        self.at_rest = true;
+    }
+
     /// All state values finite.
     pub fn is_finite(&self) -> bool {
         self.position_w.is_finite()

@@ -391,12 +391,7 @@ pub fn rest(model: &Model, state: &mut State, ws: &Workspace, came_to_rest: &mut
         }
         // cheap speed thresholds first; the holding test only for a vehicle nearly stopped
         if vs.velocity_w.norm() < o.rest_speed && vs.yaw_rate.abs() < o.rest_yaw_rate && holdable() {
-            vs.velocity_w = Vec2::ZERO;
-            vs.yaw_rate = 0.0;
-            vs.accel_b = Vec2::ZERO;
-            vs.spin = [0.0; 4];
-            vs.tire_force = [[0.0; 2]; 4];
-            vs.at_rest = true;
+            vs.come_to_rest();
             came_to_rest.push(i);
         }
     }

@@ -783,11 +783,6 @@ pub(crate) fn stage_rest(model: &Model, veh: &Vehicle, b3: &Body3d, vs: &mut Veh
         s3.accel_w = Vec3::ZERO;
         s3.angular_accel = 0.0;
     }
-    vs.velocity_w = Vec2::ZERO;
-    vs.yaw_rate = 0.0;
-    vs.accel_b = Vec2::ZERO;
-    vs.spin = [0.0; 4];
-    vs.tire_force = [[0.0; 2]; 4];
-    vs.at_rest = true;
+    vs.come_to_rest();
     true
 }
