@@ -5,12 +5,11 @@ time, without page errors."""
 from __future__ import annotations
 
 import shutil
-import signal
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from web_helpers import serve_process
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "3d"
 
@@ -20,18 +19,8 @@ def server(tmp_path_factory):
     ws = tmp_path_factory.mktemp("web3d")
     for name in ("run-off-road.yaml", "verge.asc"):
         shutil.copy(EXAMPLE / name, ws / name)
-    proc = subprocess.Popen([sys.executable, "-m", "crashrecon.cli", "serve", "run-off-road.yaml", "--port", "0"],
-                            cwd=ws, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    line = proc.stdout.readline()
-    if not line.startswith("crashrecon workspace: "):
-        proc.kill()
-        raise RuntimeError(f"crashrecon serve did not start: {line}{proc.stderr.read()}")
-    yield line.split()[-1].split("?")[0]
-    proc.send_signal(signal.SIGINT)
-    try:
-        proc.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
+    with serve_process(ws, "run-off-road.yaml") as url:
+        yield url
 
 
 def test_the_workspace_shades_the_terrain_and_labels_roll_and_pitch(browser, server, artifacts):

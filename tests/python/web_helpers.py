@@ -113,3 +113,27 @@ def raw_case(workspace: Path, name: str) -> dict[str, Any]:
     import yaml
 
     return yaml.safe_load((workspace / "cases" / name).read_text())
+
+
+@contextmanager
+def serve_process(workspace: Path, case: str) -> Iterator[str]:
+    """`crashrecon serve CASE --port 0` in its own process (as a user runs it, so that a
+    browser driver in this interpreter does not share the server's interpreter lock); yields
+    the workspace URL and stops the server with Ctrl-C."""
+    import signal
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-m", "crashrecon.cli", "serve", case, "--port", "0"],
+                            cwd=workspace, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline() if proc.stdout else ""
+        if not line.startswith("crashrecon workspace: "):
+            raise RuntimeError(f"crashrecon serve did not start: {line}{proc.stderr.read() if proc.stderr else ''}")
+        yield line.split()[-1].split("?")[0]
+    finally:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
