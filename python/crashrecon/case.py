@@ -84,6 +84,7 @@ from .case_fields import (  # noqa: E402  (the schema's building blocks; re-expo
     _errors,
     _fail,
     _Model,
+    check_relative_path,
 )
 
 # --------------------------------------------------------------------------------------
@@ -1061,12 +1062,7 @@ class Underlay(_Model):
 
 
 def _check_edr_path(raw: Any) -> Any:
-    if not isinstance(raw, str) or not raw.strip():
-        raise _fail(f"must be the path of an EDR record (.csv) relative to the case file, got {describe_value(raw, 'dimensionless')}")
-    if "\x00" in raw or "\\" in raw:
-        raise _fail("must not contain NUL or backslash characters (write folders with `/`)")
-    if raw.startswith("/") or (len(raw) > 1 and raw[1] == ":") or "://" in raw:
-        raise _fail(f"must be relative to the case file (no absolute path or URL), got '{raw}'")
+    check_relative_path(raw, "an EDR record (.csv)")
     if not raw.lower().endswith(".csv"):
         raise _fail(f"must name a .csv EDR record (format crashrecon-edr/1, docs/edr.md), got '{raw}'")
     return raw

@@ -193,3 +193,17 @@ def _errors(errors: list[tuple[tuple, str, Any]], title: str) -> ValidationError
         title,
         [InitErrorDetails(type=_fail(message), loc=loc, input=value) for loc, message, value in errors],
     )
+
+
+def check_relative_path(raw: Any, what: str) -> str:
+    """A file path a case names (an EDR record, a terrain file): a non-empty string relative to
+    the case file, without NUL or backslash, not absolute and not a URL; `what` names the
+    file in the first message ("an EDR record (.csv)")."""
+    if not isinstance(raw, str) or not raw.strip():
+        raise _fail(f"must be the path of {what} relative to the case file, got {describe_value(raw, 'dimensionless')}")
+    if "\x00" in raw or "\\" in raw:
+        raise _fail("must not contain NUL or backslash characters (write folders with `/`)")
+    if raw.startswith("/") or (len(raw) > 1 and raw[1] == ":") or "://" in raw:
+        raise _fail(f"must be relative to the case file (no absolute path or URL), got '{raw}'")
+    return raw
+

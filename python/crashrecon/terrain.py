@@ -26,9 +26,8 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal, Optional
 
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
-from .case_fields import CoordinatePoint, Q, _errors, _fail as _field_error, _Model
+from .case_fields import CoordinatePoint, Q, _errors, _fail as _field_error, _Model, check_relative_path
 from .errors import CaseError, Problem
-from .units import describe_value
 
 if TYPE_CHECKING:  # numpy is imported where a terrain is read: `crashrecon check` stays light
     import numpy as np
@@ -41,13 +40,9 @@ CLOUD_SUFFIXES = (".las", ".laz")
 
 
 def _check_terrain_path(raw: Any) -> Any:
-    # the rules of the EDR record paths (case.py): relative, inside the case's folder tree
-    if not isinstance(raw, str) or not raw.strip():
-        raise _field_error(f"must be the path of a terrain file relative to the case file, got {describe_value(raw, 'dimensionless')}")
-    if "\x00" in raw or "\\" in raw:
-        raise _field_error("must not contain NUL or backslash characters (write folders with `/`)")
-    if raw.startswith("/") or (len(raw) > 1 and raw[1] == ":") or "://" in raw:
-        raise _field_error(f"must be relative to the case file (no absolute path or URL), got '{raw}'")
+    # the rules of every file a case names (case_fields.check_relative_path), and inside the
+    # case's folder tree
+    check_relative_path(raw, "a terrain file")
     if ".." in Path(raw).parts:
         raise _field_error(f"must lie in the case file's folder or below it (no `..`), got '{raw}'")
     if not raw.lower().endswith((".asc",) + MESH_SUFFIXES + CLOUD_SUFFIXES):
