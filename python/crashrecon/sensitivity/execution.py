@@ -545,7 +545,10 @@ class Runner:
         from distributed import as_completed
 
         client = self._client
-        spec_future = client.scatter(text, broadcast=True)
+        # hash=False: a fresh key per batch.  With content-hashed keys a batch that scatters the same spec
+        # as the previous one reuses its key while the scheduler may still be releasing it, and its
+        # chunks are cancelled for 'lost dependencies' (seen once in CI; dask/distributed issue 3703).
+        spec_future = client.scatter(text, broadcast=True, hash=False)
 
         def submit(j: int, attempt: int):
             a, b = bounds[j]
@@ -569,6 +572,7 @@ class Runner:
                     gave_up(j)
                 continue
             finished(j, chunk, attempt)
+        spec_future.release()
 
     def _report(self, done: int, total: int, label: str) -> None:
         if self.config.progress is not None:
