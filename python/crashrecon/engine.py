@@ -198,7 +198,8 @@ def batch(
     """Run ``values`` (N × P) against ``spec``; column j sets the dotted path ``paths[j]``.
 
     Returns summary arrays (see ``docs/engine-api.md``): ``status`` (N,), ``rest_pose``
-    (N, V, 3), ``rest_time`` and ``path_length`` (N, V), ``impact_count`` (N,),
+    (N, V, 3), ``rest_time`` and ``path_length`` (N, V), ``final_velocity`` (N, V, 3),
+    ``impact_count`` (N,),
     ``impact_time`` / ``energy`` / ``impact_kind`` (N, K), ``delta_v`` (N, K, 2) and
     ``error`` (list of N ``str | None``). Results do not depend on ``threads``. A NaN or
     ±inf value flags its row :data:`STATUS_NON_FINITE_INPUT`. Raises :class:`Cancelled`

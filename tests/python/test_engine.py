@@ -91,7 +91,7 @@ def test_batch_rows_match_single_runs_and_do_not_depend_on_threads():
     values = np.column_stack([rng.uniform(10, 20, 16), rng.uniform(0, 0.3, 16), rng.uniform(0.6, 0.9, 16)])
     one = engine.batch(spec, paths, values, threads=1)
     two = engine.batch(spec, paths, values, threads=2)
-    for key in ("rest_pose", "delta_v", "energy", "rest_time", "path_length"):
+    for key in ("rest_pose", "delta_v", "energy", "rest_time", "path_length", "final_velocity"):
         assert one[key].tobytes() == two[key].tobytes(), key
     s = copy.deepcopy(spec)
     s["vehicles"][0]["initial"]["speed"] = float(values[3, 0])
@@ -99,7 +99,8 @@ def test_batch_rows_match_single_runs_and_do_not_depend_on_threads():
     s["road"]["mu"] = float(values[3, 2])
     single = engine.simulate(s)
     np.testing.assert_array_equal(one["rest_pose"][3], single.rest_poses)
-    assert one["rest_pose"].shape == (16, 2, 3)
+    np.testing.assert_array_equal(one["final_velocity"][3], [v["final_velocity"] for v in single.vehicles])
+    assert one["rest_pose"].shape == (16, 2, 3) and one["final_velocity"].shape == (16, 2, 3)
     assert one["delta_v"].shape[0] == 16 and one["delta_v"].shape[2] == 2
 
 
@@ -152,3 +153,14 @@ def test_simulation_releases_the_gil():
     # with the GIL held the main thread would stall for the whole batch
     assert duration > 0.05
     assert longest_gap < 0.5 * duration, f"main thread stalled {longest_gap:.3f} s of {duration:.3f} s"
+
+
+def test_batch_final_velocity_is_the_separation_state_when_t_max_ends_the_run_after_the_impulse():
+    spec = two_car_spec()
+    spec["options"] = {**spec.get("options", {}), "t_max": 0.05}
+    out = engine.batch(spec, ["vehicles[0].initial.speed"], [[15.0], [18.0]])
+    single = engine.simulate({**spec, "vehicles": [{**spec["vehicles"][0], "initial": {**spec["vehicles"][0]["initial"], "speed": 18.0}},
+                                                   spec["vehicles"][1]]})
+    assert list(out["status"]) == [1, 1]  # time limit: still moving
+    np.testing.assert_array_equal(out["final_velocity"][1], [v["final_velocity"] for v in single.vehicles])
+    assert np.all(np.hypot(out["final_velocity"][:, :, 0], out["final_velocity"][:, :, 1]) > 0.5)

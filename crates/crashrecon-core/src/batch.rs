@@ -149,6 +149,9 @@ pub struct BatchSummary {
     pub rest_time: Vec<f64>,
     /// (N, V) CG path length.
     pub path_length: Vec<f64>,
+    /// (N, V, 3) final CG velocity [V_X, V_Y] and yaw rate (m/s, m/s, rad/s, world frame):
+    /// zero at rest, the separation state when `t_max` ends the run just after an impact.
+    pub final_velocity: Vec<f64>,
     /// (N,) impacts per sample.
     pub impact_count: Vec<u32>,
     /// (N, K) impact times (NaN padding).
@@ -168,6 +171,7 @@ struct Row {
     pose: Vec<[f64; 3]>,
     rest_time: Vec<f64>,
     path: Vec<f64>,
+    velocity: Vec<[f64; 3]>,
     impacts: Vec<(f64, [f64; 2], f64, i8)>,
     error: Option<String>,
 }
@@ -183,6 +187,7 @@ fn run_one(work: &mut Value, paths: &[ParamPath], row: &[f64], n_veh: usize, bud
         pose: vec![[f64::NAN; 3]; n_veh],
         rest_time: vec![f64::NAN; n_veh],
         path: vec![f64::NAN; n_veh],
+        velocity: vec![[f64::NAN; 3]; n_veh],
         impacts: Vec::new(),
         error: Some(msg),
     };
@@ -214,6 +219,7 @@ fn run_one(work: &mut Value, paths: &[ParamPath], row: &[f64], n_veh: usize, bud
         pose: res.vehicles.iter().map(|v| v.rest_pose).collect(),
         rest_time: res.vehicles.iter().map(|v| v.rest_time.unwrap_or(f64::NAN)).collect(),
         path: res.vehicles.iter().map(|v| v.path_length).collect(),
+        velocity: res.vehicles.iter().map(|v| v.final_velocity).collect(),
         impacts: res
             .impacts
             .iter()
@@ -326,6 +332,7 @@ pub fn run_batch_with(
         rest_pose: Vec::with_capacity(n * n_veh * 3),
         rest_time: Vec::with_capacity(n * n_veh),
         path_length: Vec::with_capacity(n * n_veh),
+        final_velocity: Vec::with_capacity(n * n_veh * 3),
         impact_count: Vec::with_capacity(n),
         impact_time: vec![f64::NAN; n * k],
         delta_v: vec![f64::NAN; n * k * 2],
@@ -338,6 +345,7 @@ pub fn run_batch_with(
         s.rest_pose.extend(r.pose.iter().flatten());
         s.rest_time.extend(&r.rest_time);
         s.path_length.extend(&r.path);
+        s.final_velocity.extend(r.velocity.iter().flatten());
         s.impact_count.push(r.impacts.len() as u32);
         for (j, (t, dv, e, kind)) in r.impacts.into_iter().enumerate() {
             s.impact_time[i * k + j] = t;

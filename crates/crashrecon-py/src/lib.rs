@@ -281,6 +281,7 @@ fn batch<'py>(
     d.set_item("rest_pose", PyArray1::from_vec(py, s.rest_pose).reshape([n, v, 3])?)?;
     d.set_item("rest_time", PyArray1::from_vec(py, s.rest_time).reshape([n, v])?)?;
     d.set_item("path_length", PyArray1::from_vec(py, s.path_length).reshape([n, v])?)?;
+    d.set_item("final_velocity", PyArray1::from_vec(py, s.final_velocity).reshape([n, v, 3])?)?;
     d.set_item("impact_count", PyArray1::from_vec(py, s.impact_count))?;
     d.set_item("impact_time", PyArray1::from_vec(py, s.impact_time).reshape([n, k])?)?;
     d.set_item("delta_v", PyArray1::from_vec(py, s.delta_v).reshape([n, k, 2])?)?;

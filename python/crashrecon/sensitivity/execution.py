@@ -123,7 +123,7 @@ def check_failures(status: np.ndarray, errors: Sequence[str | None], max_fractio
         + ". Narrow the input ranges, or accept more failures with --max-failures.")
 
 
-_ARRAYS = ("status", "rest_pose", "rest_time", "path_length", "impact_count", "impact_time",
+_ARRAYS = ("status", "rest_pose", "rest_time", "path_length", "final_velocity", "impact_count", "impact_time",
            "delta_v", "energy", "impact_kind")
 _PADDED = {"impact_time": np.nan, "delta_v": np.nan, "energy": np.nan, "impact_kind": -1}
 
@@ -151,6 +151,7 @@ def _failed_chunk(n: int, vehicles: int, message: str) -> dict[str, Any]:
         "rest_pose": np.full((n, vehicles, 3), np.nan),
         "rest_time": np.full((n, vehicles), np.nan),
         "path_length": np.full((n, vehicles), np.nan),
+        "final_velocity": np.full((n, vehicles, 3), np.nan),
         "impact_count": np.zeros(n, dtype=np.uint32),
         "impact_time": np.full((n, 0), np.nan),
         "delta_v": np.full((n, 0, 2), np.nan),

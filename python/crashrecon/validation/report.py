@@ -125,6 +125,14 @@ def _headline(rep: dict[str, Any]) -> str:
                    f"{_f(s6['delta_v_impulse_pct']['mean_abs'])} %, {_f(s6['delta_v_impulse_pct']['max_abs'])} %); contact "
                    f"{_f(s6['duration_s']['mean'] * 1000.0, 0)} ms on average; residual crush: mean depth off by "
                    f"{_f(s6['crush_mean_pct']['mean_abs'])} % (mean |error|), largest depth by {_f(s6['crush_max_pct']['mean_abs'])} %.")
+    s7 = (t.get("posterior") or {}).get("summary") or {}
+    for level, name in (("trajectory", "from the rest poses"), ("impulse", "from the separation velocities")):
+        s = s7.get(level) or {}
+        if s.get("vehicles"):
+            out.append(f"- **Table 7 (posterior, {name})**: the 90 % credible interval contains the measured speed for "
+                       f"{s['covered_90']} of {s['vehicles']} vehicles, mean half-width {_f(s['half_width_90_pct']['mean'])} % of "
+                       f"the speed; posterior-median mean |error| {_f(s['median_error_pct']['mean_abs'])} %, max "
+                       f"{_f(s['median_error_pct']['max_abs'])} %.")
     s1 = t["consistency"]["summary"]["momentum_residual_pct_of_sum"]
     rows1 = t["consistency"]["rows"]
     lo = min(r["momentum_residual_pct_of_sum"] for r in rows1)
@@ -728,6 +736,73 @@ def _table6(t: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
+def _interval_cell(iv: list[float] | None) -> str:
+    return "–" if not iv else f"[{_f(iv[0], 2)}, {_f(iv[1], 2)}]"
+
+
+def _table7(t: dict[str, Any]) -> str:
+    c = t.get("posterior")
+    if not c:
+        return ""
+    out = ["## Table 7 — blind reconstruction as a posterior\n",
+           "The posterior of each impact speed instead of one best fit (`crashrecon/validation/posterior.py`): sequential "
+           "Monte Carlo over the unknowns, priors the same for every test (below), likelihood scaled by the model's own "
+           "error measured leave one out. **Trajectory level** (RICSAC 2, 3, 6, 10): speeds, ε, μ, impulse point, "
+           "post-impact rolling resistance and steer of each vehicle and the road friction unknown; evidence the rest "
+           "poses; misfit σ from Table 3a (fitted, speeds as measured) on the *other* tests. **Impulse level** (every "
+           "test with separation velocities): speeds, ε, μ, impulse point and both pre-impact headings unknown; "
+           "evidence the separation velocities and yaw rates; σ = Table 4's data σ × the Birge ratio √(χ²/dof) of "
+           "the fits at the measured speeds on the other tests in the statistics. Intervals are central credible "
+           "intervals; 'in 90 %' = the measured speed lies inside. Point = the error of Table 3b (trajectory) or "
+           "Table 4 (impulse) on the same vehicle.\n"]
+    if c.get("trajectory_pending"):
+        out.append(f"*{c['trajectory_pending']}.*\n")
+    rows = []
+    for r in c["rows"]:
+        rows.append([_vehicle_label(r), r["level"], _f(r["measured"], 2), _f(r["median"], 2),
+                     _interval_cell(r["interval_50"]), _interval_cell(r["interval_90"]), "yes" if r["inside_90"] else "**no**",
+                     _f(r["half_width_90_pct"], 1), _f(r["median_error_pct"], 1, True), _f(r.get("point_error_pct"), 1, True)])
+    out.append(_table(["vehicle", "level", "measured m/s", "median m/s", "50 %", "90 %", "in 90 %", "90 % half-width %",
+                       "median error %", "point error %"], rows))
+    srows = []
+    for level in ("trajectory", "impulse"):
+        s = c["summary"].get(level) or {}
+        if not s.get("vehicles"):
+            continue
+        srows.append([level, f"{s['covered_90']} of {s['vehicles']} ({_f(s['coverage_90_pct'], 0)} %)",
+                      f"{s['covered_50']} of {s['vehicles']} ({_f(s['coverage_50_pct'], 0)} %)",
+                      _f(s["half_width_90_pct"]["mean"], 1), _f(s["median_error_pct"]["mean_abs"], 1),
+                      _f(s["median_error_pct"]["max_abs"], 1), _f((s.get("point_error_pct") or {}).get("mean_abs"), 1)])
+    out.append(_table(["level (tests in statistics)", "in 90 %", "in 50 %", "mean 90 % half-width %",
+                       "median mean |e| %", "median max |e| %", "point estimate mean |e| %"], srows))
+    sh = (c["summary"].get("trajectory_shared") or {}).get("median_error_pct") or {}
+    if sh.get("n"):
+        out.append(f"Like for like with Virtual CRASH (RICSAC 2 and 6, study A: 5.8 % mean |error|): posterior-median mean "
+                   f"|error| {_f(sh['mean_abs'], 1)} % over {sh['n']} vehicles.\n")
+    disc = []
+    for item in c.get("trajectory") or []:
+        d = item["discrepancy"]
+        disc.append([str(item["test"]), "trajectory", f"σ_xy {_f(d['sigma_xy_m'], 2)} m, σ_ψ {_f(d['sigma_heading_deg'], 1)}° "
+                     f"(from {d['rests']} rests)", "; ".join(item["unused_evidence"]) or "–",
+                     str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]), _f(item["sampler"]["seconds"], 0)])
+    for item in c.get("impulse") or []:
+        d = item["discrepancy"]
+        disc.append([str(item["test"]), "impulse", f"Birge ratio {_f(d['birge_ratio'], 2)} (χ² {_f(d['chi2'], 1)} / "
+                     f"{d['dof']} dof)", "–", str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]),
+                     _f(item["sampler"]["seconds"], 0)])
+    out.append(_table(["test", "level", "likelihood scale (leave one out)", "evidence not used", "simulations", "stages",
+                       "seconds"], disc))
+    priors = []
+    for item in (c.get("trajectory") or [])[:1]:
+        priors += [f"- trajectory, {p['label']}: {p['prior']} (SI)" for p in item["priors"]]
+    for item in (c.get("impulse") or [])[:1]:
+        priors += [f"- impulse, {p['path']}: {p['prior']} (SI)" for p in item["priors"]]
+    if priors:
+        out.append("Priors (as in the first test of each level; the point and the drag means are per test; sources in "
+                   "`PosteriorSettings`, `validation/settings.py`):\n\n" + "\n".join(priors) + "\n")
+    return "\n".join(out)
+
+
 def _profile_sentence(t: dict[str, Any]) -> str:
     prof = t.get("speed_profile") or {}
     if not prof or prof.get("pending"):
@@ -872,6 +947,7 @@ def render_markdown(rep: dict[str, Any]) -> str:
         _table4(t),
         _table5(t),
         _table6(t),
+        _table7(t),
         _limits(rep),
         f"## CI tracking\n\n`tests/python/test_validation_ricsac.py` reruns every table on every CI run (Tables 3a fitted, "
         f"3b, 3c, 3e and 3f with `CRASHRECON_VALIDATION_FULL=1`, which `scripts/test.sh` sets; about 12 minutes) and "

@@ -10,9 +10,15 @@ from typing import Any
 from .data import RicsacTest, default_directory, load_tests
 from .impulse_tables import consistency_table, impulse_table, speed_table, study_b_table
 from .limits import runout_table, speed_profile_table, twin_profile_table
+from .posterior import posterior_table
 from .settings import DEFAULT, Settings
 from .stiffness_table import stiffness_table
-from .trajectory import blind_energy_table, blind_table, fitted_table, forward_rule_table
+from .trajectory import (
+    blind_energy_table,
+    blind_table,
+    fitted_table,
+    forward_rule_table,
+)
 
 __all__ = ["SCHEMA", "run_ricsac", "tracked_figures"]
 
@@ -58,7 +64,8 @@ def _estimates(tests: list[RicsacTest]) -> list[dict[str, Any]]:
 
 def tracked_figures(report: dict[str, Any]) -> dict[str, float | None]:
     """The figures CI tracks (lower is better): mean and max |error| of the blind speeds
-    (Tables 3b and 4, issue 7) and the mean range error of Table 3a."""
+    (Tables 3b and 4, issue 7), the mean range error of Table 3a, and Table 7's
+    posterior-median |error| and share of vehicles outside their 90 % interval."""
     out: dict[str, float | None] = {}
     speeds = report["tables"]["speeds"]["summary"]["engine_error_pct"]
     out["table4_mean_abs_pct"] = speeds["mean_abs"]
@@ -71,6 +78,15 @@ def tracked_figures(report: dict[str, Any]) -> dict[str, float | None]:
     summ = (blind.get("summary") or {}).get("error_pct") if not blind.get("pending") else None
     out["table3b_mean_abs_pct"] = summ["mean_abs"] if summ else None
     out["table3b_max_abs_pct"] = summ["max_abs"] if summ else None
+    # Table 7 (issue 18): posterior-median |error| and the share of vehicles whose 90 % interval
+    # misses the truth (lower is better, like the others)
+    post = report["tables"].get("posterior") or {}
+    for level in ("trajectory", "impulse"):
+        s = (post.get("summary") or {}).get(level) or {}
+        med = s.get("median_error_pct") or {}
+        has = bool(s.get("vehicles"))
+        out[f"table7_{level}_median_mean_abs_pct"] = med.get("mean_abs") if has else None
+        out[f"table7_{level}_outside_90_pct"] = 100.0 - s["coverage_90_pct"] if has else None
     return out
 
 
@@ -115,6 +131,10 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
     tables["study_b"] = study_b_table(tests, settings)
     say("table 6: crush stiffness model")
     tables["stiffness"] = stiffness_table(tests, settings)
+    say("table 7: posterior blind reconstruction")
+    fitted_3a = tables["trajectory_fitted"] if full else None
+    tables["posterior"] = posterior_table(tests, settings, fitted_3a, blind=tables["blind"] if full else None,
+                                          speeds=tables["speeds"], progress=say)
     report = {
         "schema": SCHEMA,
         "engine": {"name": "crashrecon", "version": engine.version()},

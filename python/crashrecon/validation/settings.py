@@ -11,7 +11,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-__all__ = ["DEFAULT", "BlindSettings", "ForwardRules", "ImpulseRules", "LimitSettings", "Settings", "SpeedFitSettings"]
+__all__ = ["DEFAULT", "BlindSettings", "ForwardRules", "ImpulseRules", "LimitSettings", "PosteriorSettings", "Settings", "SpeedFitSettings"]
 
 
 @dataclass(frozen=True)
@@ -150,6 +150,48 @@ class LimitSettings:
 
 
 @dataclass(frozen=True)
+class PosteriorSettings:
+    """Table 7 (``posterior.py``): the priors and the sampler of the posterior blind
+    reconstruction, one set for every test and both levels. Each prior says where it comes
+    from; where it is our choice it says so."""
+
+    #: Restitution ε, uniform. Brach's impulse-model fits of RICSAC 1–12 (Brach 1987, in the
+    #: data files) lie in 0–0.42 (RICSAC 10: 0.42); the prior spans them with a margin.
+    restitution: tuple[float, float] = (0.0, 0.5)
+    #: Inter-vehicle friction μ, uniform. Brach's fitted impulse ratios |μ| of RICSAC 1–12 lie
+    #: in 0.03–0.97 and a sliding impulse needs μ ≥ |T/N|; the bounds of Table 4.
+    friction: tuple[float, float] = (0.1, 1.2)
+    #: Impulse point: uniform within ± this of the crush-centroid rule point per axis, m (the
+    #: crush region's extent; ``BlindSettings.point_offset_bound``).
+    point_offset: float = 0.3
+    #: Impact speed of each moving vehicle, uniform, m/s: the search bounds of Tables 3b and
+    #: 4 (flat, so that the interval is what the evidence says).
+    trajectory_speed: tuple[float, float] = (0.5, 30.0)
+    impulse_speed: tuple[float, float] = (0.5, 40.0)
+    #: Impulse level: pre-impact headings, normal around the measured one, SD in degrees
+    #: (``SpeedFitSettings.sigma_heading_deg``).
+    heading_sd_deg: float = 2.0
+    #: Trajectory level: road friction, truncated normal around the ASTM skid number 87
+    #: (Day 2004), SD and bounds our choice (a locked ASTM test tire at 64 km/h against the
+    #: test cars' tires).
+    road_mu_sd: float = 0.05
+    road_mu_bounds: tuple[float, float] = (0.7, 1.0)
+    # Post-impact drag and steer are as in 3b (``BlindSettings``: rolling resistance truncated
+    # normal, SD ``drag_prior_sd``, around the leave-one-out median of 3a's fitted values;
+    # steer uniform within ± ``steer_bound``).
+
+    #: Likelihood floors of the rest-pose misfit (per axis, m; heading, degrees), used only
+    #: where the leave-one-out misfit of the other tests is smaller. Our choice: the scale
+    #: of a site survey of rest positions.
+    rest_floor_m: float = 0.1
+    rest_floor_deg: float = 1.0
+    #: Sequential Monte Carlo (``crashrecon.sensitivity.smc``): particles per test and seed.
+    particles_trajectory: int = 400
+    particles_impulse: int = 1000
+    seed: int = 20261225
+
+
+@dataclass(frozen=True)
 class Settings:
     """All settings of one validation run."""
 
@@ -158,6 +200,7 @@ class Settings:
     speed_fit: SpeedFitSettings = field(default_factory=SpeedFitSettings)
     blind: BlindSettings = field(default_factory=BlindSettings)
     limits: LimitSettings = field(default_factory=LimitSettings)
+    posterior: PosteriorSettings = field(default_factory=PosteriorSettings)
 
     def as_dict(self) -> dict[str, Any]:
         """Plain dict for the JSON report."""
