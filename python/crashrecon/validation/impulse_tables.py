@@ -12,10 +12,12 @@
 4. **Speeds from the separation velocities, blind** — the impact speeds that make the
    engine's impulse step reproduce the measured separation velocities and yaw rates (least
    squares; ε, μ and the impulse-point offset from Table 2's rule point fitted with them,
-   same bounds for every test), against the measured
-   speeds; plain COLM on the same separation velocities and headings beside. 95 % intervals
-   of both by first-order propagation of the input uncertainties in
-   :class:`~crashrecon.validation.settings.SpeedFitSettings`.
+   same bounds for every test; the search starts from fixed points and from the best of a
+   seeded sample of the whole box), against the measured speeds; plain COLM on the same
+   separation velocities and headings beside, with a 95 % interval by first-order
+   propagation of the input uncertainties in
+   :class:`~crashrecon.validation.settings.SpeedFitSettings`. The engine's interval is the
+   posterior's (Table 7, ``posterior.py``).
 5. **Study B, Table 1** — Bogdanović et al.'s collision velocities, restitution and
    friction → the engine's post-collision speeds and Δv, beside the test values and Virtual
    CRASH's.
@@ -222,6 +224,33 @@ def _colm(test: RicsacTest, headings: tuple[float, float], vf: list[np.ndarray],
     return out
 
 
+def _sampled_starts(test: RicsacTest, layout: Layout, vf: list[np.ndarray], idx: list[int], lo: list[float],
+                    hi: list[float], settings: Settings) -> list[np.ndarray]:
+    """The best ``sample_starts`` of ``sample_size`` seeded uniform samples of the box
+    ``lo``–``hi`` by the same normalised residual as the fit (one engine batch)."""
+    sf = settings.speed_fit
+    if sf.sample_size <= 0 or sf.sample_starts <= 0:
+        return []
+    n = len(idx)
+    rng = np.random.default_rng(sf.sample_seed + test.number)
+    lo_a, hi_a = np.array(lo), np.array(hi)
+    x = lo_a + rng.random((sf.sample_size, len(lo))) * (hi_a - lo_a)
+    spec = scenario(test, layout, restitution=sf.start_restitution, friction=sf.start_friction,
+                    road_mu=settings.forward.road_mu, t_max=settings.impulse.separation_delay, contact=False)
+    paths = [f"vehicles[{k}].initial.speed" for k in idx]
+    paths += ["impacts[0].point[0]", "impacts[0].point[1]", "impacts[0].restitution", "impacts[0].friction"]
+    values = x.copy()
+    values[:, n] += layout.point[0]
+    values[:, n + 1] += layout.point[1]
+    out = engine.batch(spec, paths, values)
+    sig = np.array([sf.sigma_velocity, sf.sigma_velocity, sf.sigma_yaw_rate])
+    r = (np.asarray(out["final_velocity"]) - np.array(vf)[None, :, :]) / sig[None, None, :]
+    cost = np.where(np.asarray(out["status"]) <= 1, np.sum(r * r, axis=(1, 2)), np.inf)
+    cost = np.where(np.isfinite(cost), cost, np.inf)
+    order = np.argsort(cost, kind="stable")[: sf.sample_starts]
+    return [x[j] for j in order if np.isfinite(cost[j])]
+
+
 def _fit_speeds(test: RicsacTest, layout: Layout, vf: list[np.ndarray], free: tuple[bool, bool],
                 settings: Settings) -> tuple[np.ndarray, np.ndarray, Any]:
     """Least-squares impact speeds, impulse-point offset, ε and μ from the separation state
@@ -248,9 +277,10 @@ def _fit_speeds(test: RicsacTest, layout: Layout, vf: list[np.ndarray], free: tu
     # a zero bound fixes the point (least_squares needs lower < upper)
     lo = [sf.speed_bounds[0]] * n + [-b, -b] + [sf.restitution_bounds[0], sf.friction_bounds[0]]
     hi = [sf.speed_bounds[1]] * n + [b + 1e-9, b + 1e-9] + [sf.restitution_bounds[1], sf.friction_bounds[1]]
+    starts = [np.array([s0] * n + [0.0, 0.0, sf.start_restitution, sf.start_friction]) for s0 in sf.start_speeds]
+    starts += _sampled_starts(test, layout, vf, idx, lo, hi, settings)
     best = None
-    for s0 in sf.start_speeds:
-        x0 = np.array([s0] * n + [0.0, 0.0, sf.start_restitution, sf.start_friction])
+    for x0 in starts:
         fit = least_squares(residual, x0, bounds=(lo, hi), diff_step=1e-3, x_scale="jac", max_nfev=400)
         if best is None or fit.cost < best.cost - 1e-12:
             best = fit
@@ -274,9 +304,10 @@ def speed_table(tests: list[RicsacTest], settings: Settings) -> dict[str, Any]:
         headings = (layout.poses[0][2], layout.poses[1][2])
         fit_speeds, xbest, fit = _fit_speeds(t, layout, vf, free, settings)
         colm = _colm(t, headings, vf, free)
-        # first-order 95 % intervals: COLM by finite differences over the inputs
+        # first-order 95 % intervals of COLM (linear in its inputs) by finite differences; the
+        # engine's interval is the posterior's (Table 7): a first-order interval through the
+        # least-squares Jacobian came from a nearly singular matrix and moved between platforms
         sig_colm = _colm_sigma(t, headings, vf, free, sf)
-        sig_fit = _fit_sigma(t, layout, vf, free, xbest, fit, settings)
         for k, r in enumerate(ROLES):
             if not free[k]:
                 continue
@@ -285,7 +316,6 @@ def speed_table(tests: list[RicsacTest], settings: Settings) -> dict[str, Any]:
                 "test": t.number, "vehicle": r, "name": t.vehicle(r).name, "in_statistics": t.in_statistics,
                 "measured": mk, "speed_choice": t.vehicle(r).impact_speed_choice,
                 "engine": float(fit_speeds[k]), "engine_error_pct": 100.0 * (fit_speeds[k] - mk) / mk,
-                "engine_interval": [float(fit_speeds[k] - 1.96 * sig_fit[k]), float(fit_speeds[k] + 1.96 * sig_fit[k])],
                 "colm": float(colm[k]), "colm_error_pct": 100.0 * (colm[k] - mk) / mk,
                 "colm_interval": [float(colm[k] - 1.96 * sig_colm[k]), float(colm[k] + 1.96 * sig_colm[k])],
                 "fitted_restitution": float(xbest[-2]), "fitted_friction": float(xbest[-1]),
@@ -323,37 +353,6 @@ def _colm_sigma(test, headings, vf, free, sf) -> np.ndarray:
             hu[k] += sf.sigma_heading_deg
             hd[k] -= sf.sigma_heading_deg
             var += ((_colm(test, tuple(hu), vf, free) - _colm(test, tuple(hd), vf, free)) / 2.0) ** 2
-    return np.sqrt(var)
-
-
-def _fit_sigma(test, layout, vf, free, xbest, fit, settings) -> np.ndarray:
-    """σ of the fitted speeds: data σ through the least-squares Jacobian (the residuals are
-    already divided by their σ, so cov = (JᵀJ)⁻¹), plus the headings by re-fitting."""
-    sf = settings.speed_fit
-    idx = [k for k in range(2) if free[k]]
-    jac = fit.jac
-    try:
-        cov = np.linalg.pinv(jac.T @ jac)
-    except np.linalg.LinAlgError:
-        cov = np.full((len(xbest), len(xbest)), np.nan)
-    var = np.zeros(2)
-    for j, k in enumerate(idx):
-        var[k] = cov[j, j]
-    # headings: the sensitivity of the fitted speeds, by central differences of re-fits
-    for k in range(2):
-        if not free[k]:
-            continue
-        shifted = []
-        for sgn in (1.0, -1.0):
-            poses = list(layout.poses)
-            x, y, h = poses[k]
-            poses[k] = (x, y, h + sgn * sf.sigma_heading_deg)
-            courses = list(layout.courses)
-            courses[k] += sgn * sf.sigma_heading_deg
-            lay = Layout(layout.frame, tuple(poses), tuple(courses), layout.speeds, layout.point, layout.tangent_deg,
-                         layout.centroid_gap, layout.placed)
-            shifted.append(_fit_speeds(test, lay, vf, free, settings)[0])
-        var += ((shifted[0] - shifted[1]) / 2.0) ** 2
     return np.sqrt(var)
 
 

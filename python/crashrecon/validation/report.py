@@ -205,8 +205,11 @@ def _settings_section(rep: dict[str, Any]) -> str:
         "the fit is the better (lower objective) of its own search and the 3b fit.",
         f"- **Table 4**: speeds ∈ [{_f(sf['speed_bounds'][0], 1)}, {_f(sf['speed_bounds'][1], 1)}] m/s, ε ∈ [{_f(sf['restitution_bounds'][0], 2)}, "
         f"{_f(sf['restitution_bounds'][1], 2)}], μ ∈ [{_f(sf['friction_bounds'][0], 2)}, {_f(sf['friction_bounds'][1], 2)}], impulse point ± "
-        f"{_f(sf['point_offset_bound'], 2)} m per axis around the rule point, least squares from {len(sf['start_speeds'])} starts; 95 % intervals (±1.96 σ, first order) from σ = {_f(sf['sigma_velocity'], 2)} m/s per separation velocity "
-        f"component, {_f(sf['sigma_yaw_rate'], 2)} rad/s per yaw rate and {_f(sf['sigma_heading_deg'], 1)}° per pre-impact heading, for both methods.",
+        f"{_f(sf['point_offset_bound'], 2)} m per axis around the rule point, least squares from {len(sf['start_speeds'])} fixed starts and the best {sf.get('sample_starts', 0)} of "
+        f"{sf.get('sample_size', 0)} seeded uniform samples of the box (sample first: a full impulse is flat in μ above its critical value); "
+        f"COLM's 95 % intervals (±1.96 σ, first order) from σ = {_f(sf['sigma_velocity'], 2)} m/s per separation velocity "
+        f"component, {_f(sf['sigma_yaw_rate'], 2)} rad/s per yaw rate and {_f(sf['sigma_heading_deg'], 1)}° per pre-impact heading; "
+        "the engine's interval is Table 7's posterior (same σ, scaled by the model's leave-one-out misfit).",
     ]
     return "\n".join(lines) + "\n"
 
@@ -642,16 +645,19 @@ def _table4(t: dict[str, Any]) -> str:
            "step (plane rule of Table 2, tires until separation) fitted by least squares (speeds, ε, μ, and the impulse "
            "point near Table 2's rule point, bounds in the rules above, so that the yaw rates place the impulse line); "
            "plain COLM (linear momentum) on the same separation velocities beside. A car standing still at impact is "
-           "known to stand. Intervals: 95 %, first order (settings). Approach = angle between the two headings; near 0° "
+           "known to stand. Intervals: the engine's from the posterior (Table 7, 90 %); COLM's 95 %, first order (settings). Approach = angle between the two headings; near 0° "
            "or 180° the momentum balance is ill-conditioned." + _absent_sentence(c) + "\n"]
+    post = {(r["test"], r["vehicle"]): r for r in (t.get("posterior") or {}).get("rows", []) if r["level"] == "impulse"}
     rows = []
     for r in c["rows"]:
+        iv = (post.get((r["test"], r["vehicle"])) or {}).get("interval_90")
         rows.append([_vehicle_label(r), _f(r["approach_angle_deg"], 0), _f(r["measured"], 2), _f(r["engine"], 2),
-                     f"[{_f(r['engine_interval'][0], 1)}, {_f(r['engine_interval'][1], 1)}]", _f(r["engine_error_pct"], 1, True),
+                     f"[{_f(iv[0], 1)}, {_f(iv[1], 1)}]" if iv else "–", _f(r["engine_error_pct"], 1, True),
                      _f(r["colm"], 2), f"[{_f(r['colm_interval'][0], 1)}, {_f(r['colm_interval'][1], 1)}]", _f(r["colm_error_pct"], 1, True),
                      f"{_f(r['fitted_restitution'], 2)} / {_f(r['fitted_friction'], 2)}",
                      f"{_f(r['fitted_point_offset'][0], 2)}, {_f(r['fitted_point_offset'][1], 2)}", _f(r["fit_rms_normalised"], 2)])
-    out.append(_table(["vehicle", "approach °", "measured m/s", "engine m/s", "95 %", "error %", "COLM m/s", "95 %", "error %",
+    out.append(_table(["vehicle", "approach °", "measured m/s", "engine m/s", "90 % (Table 7)", "error %", "COLM m/s", "95 %",
+                       "error %",
                        "fitted ε / μ", "point offset m", "rms residual (σ)"], rows))
     out.append(_table(["summary", "mean", "SD", "mean |e|", "max |e| (n)"], [
         ["engine, tests in statistics, %"] + _stat_cells(c["summary"]["engine_error_pct"]),

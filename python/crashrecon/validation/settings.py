@@ -67,6 +67,13 @@ class SpeedFitSettings:
     start_speeds: tuple[float, ...] = (5.0, 12.0, 20.0)
     start_restitution: float = 0.1
     start_friction: float = 0.8
+    #: Sample first (issue 18): the least-squares search also starts from the best
+    #: ``sample_starts`` of ``sample_size`` seeded uniform samples of the whole box. A full
+    #: impulse is flat in μ above its critical value, so a start on that plateau kept μ at its
+    #: start value (0.8 in four tests of the first Table 4).
+    sample_size: int = 1024
+    sample_starts: int = 2
+    sample_seed: int = 20261225
     #: Bound of the impulse-point offset from the crush-centroid rule point (Table 2), m,
     #: each axis, fitted with the speeds so that the yaw rates place the impulse line: the
     #: same ±0.3 m as the blind search (``BlindSettings.point_offset_bound``, docs/methods.md
