@@ -33,6 +33,11 @@ measured leave one out, so that an interval is not narrower than the model can s
 so the result does not depend on the thread count. A sample whose run fails or whose
 vehicles are still moving at ``t_max`` (trajectory level) has likelihood 0.
 
+**Coverage on synthetic twins** (Davis, SAE 2014-01-0467, checked that 90 % intervals catch
+about 90 % of measured speeds): the same settings on twins whose evidence is the model's own
+at the measured speeds plus noise drawn from the likelihood, so that the sampler and the
+priors are checked apart from the model's error.
+
 Reported per vehicle: the measured (true) speed, the posterior median, the 50 % and 90 %
 central credible intervals and whether they contain the truth; per level the coverage, the
 mean 90 % half-width as a percentage of the true speed, and the posterior-median |error|
@@ -59,8 +64,8 @@ from .settings import Settings
 from .stats import summary
 from .trajectory import _measured_rest_iso, _problem, drag_prior, trajectory_tests
 
-__all__ = ["fit_at_measured", "impulse_discrepancy", "impulse_posterior", "posterior_table", "rest_discrepancy",
-           "trajectory_posterior"]
+__all__ = ["fit_at_measured", "impulse_discrepancy", "impulse_posterior", "impulse_twins", "posterior_table",
+           "rest_discrepancy", "trajectory_posterior", "trajectory_twins"]
 
 #: Central credible intervals reported (probability mass).
 LEVELS = (0.5, 0.9)
@@ -163,7 +168,8 @@ def impulse_discrepancy(fits: dict[int, dict[str, Any]], exclude: int, in_statis
 
 
 def trajectory_posterior(test: RicsacTest, settings: Settings, fitted: dict[str, Any],
-                         rests: list[tuple[int, tuple[float, float, float]]] | None = None) -> dict[str, Any]:
+                         rests: list[tuple[int, tuple[float, float, float]]] | None = None,
+                         seed_offset: int = 0) -> dict[str, Any]:
     """The trajectory-level posterior of one test. ``rests``: (vehicle, (x, y, heading°)) in
     ISO to use as the evidence instead of the measured free rests (a synthetic twin)."""
     p, b = settings.posterior, settings.blind
@@ -215,7 +221,7 @@ def trajectory_posterior(test: RicsacTest, settings: Settings, fitted: dict[str,
         return ll, np.asarray(out["impact_count"], dtype=float)[:, None]
 
     t0 = time.perf_counter()
-    res = smc(loglike, priors, p.particles_trajectory, seed=p.seed + test.number)
+    res = smc(loglike, priors, p.particles_trajectory, seed=p.seed + seed_offset + test.number)
     seconds = time.perf_counter() - t0
     rows = []
     for j, path in enumerate(paths):
@@ -241,7 +247,7 @@ def _sampler(res: Any, seconds: float) -> dict[str, Any]:
 # --------------------------------------------------------------------------------------------
 
 
-def impulse_posterior(test: RicsacTest, settings: Settings, birge: dict[str, Any]) -> dict[str, Any]:
+def impulse_posterior(test: RicsacTest, settings: Settings, birge: dict[str, Any], seed_offset: int = 0) -> dict[str, Any]:
     """The impulse-level posterior of one test, its likelihood σ scaled by ``birge``
     (:func:`impulse_discrepancy`)."""
 
@@ -278,12 +284,79 @@ def impulse_posterior(test: RicsacTest, settings: Settings, birge: dict[str, Any
         return ll, np.asarray(out["impact_count"], dtype=float)[:, None]
 
     t0 = time.perf_counter()
-    res = smc(loglike, priors, p.particles_impulse, seed=p.seed + 100 + test.number)
+    res = smc(loglike, priors, p.particles_impulse, seed=p.seed + seed_offset + 100 + test.number)
     seconds = time.perf_counter() - t0
     rows = [_speed_row(test, ROLES[k], "impulse", res.theta[:, j]) for j, k in enumerate(moving)]
     return {"test": test.number, "rows": rows, "discrepancy": birge,
             "priors": [{"path": n, "prior": d.describe()} for n, d in zip(names, priors)],
             "sampler": _sampler(res, seconds)}
+
+
+# --------------------------------------------------------------------------------------------
+# coverage on synthetic twins
+# --------------------------------------------------------------------------------------------
+
+
+def _twin_rows(test: RicsacTest, out: dict[str, Any], replicate: int) -> list[dict[str, Any]]:
+    return [{"test": r["test"], "vehicle": r["vehicle"], "level": r["level"], "replicate": replicate,
+             "measured": r["measured"], "median": r["median"], "interval_90": r["interval_90"], "inside_90": r["inside_90"],
+             "inside_50": r["inside_50"], "half_width_90_pct": r["half_width_90_pct"],
+             "median_error_pct": r["median_error_pct"]} for r in out["rows"]]
+
+
+def impulse_twins(test: RicsacTest, settings: Settings, fit: dict[str, Any], birge: dict[str, Any]) -> list[dict[str, Any]]:
+    """Impulse-level posteriors of ``twins_impulse`` synthetic twins of ``test``: separation
+    velocities from the engine at the measured speeds with ε, μ and the point of ``fit``
+    (:func:`fit_at_measured`), plus normal noise of the likelihood's σ."""
+    import copy
+    import dataclasses
+
+    p, sf = settings.posterior, settings.speed_fit
+    layout = impulse_layout(test)
+    dx, dy, e, mu = fit["x"]
+    lay = Layout(layout.frame, layout.poses, layout.courses, layout.speeds, (layout.point[0] + dx, layout.point[1] + dy),
+                 layout.tangent_deg, layout.centroid_gap, layout.placed)
+    clean = separation_state(test, lay, e, mu, settings)["separation"]
+    sig = np.array([sf.sigma_velocity, sf.sigma_velocity, sf.sigma_yaw_rate]) * birge["birge_ratio"]
+    rng = np.random.default_rng(p.seed + 200 + test.number)
+    rows = []
+    for j in range(p.twins_impulse):
+        raw = copy.deepcopy(test.raw)
+        for k, r in enumerate(ROLES):
+            raw["measured_velocities"][r]["separation"]["value"] = (clean[k] + sig * rng.standard_normal(3)).tolist()
+        twin = dataclasses.replace(test, raw=raw)
+        rows += _twin_rows(test, impulse_posterior(twin, settings, birge, seed_offset=1000 * (j + 1)), j)
+    return rows
+
+
+def trajectory_twins(test: RicsacTest, settings: Settings, fitted: dict[str, Any]) -> list[dict[str, Any]]:
+    """Trajectory-level posteriors of ``twins_trajectory`` synthetic twins of ``test``: the
+    rest poses of the simulation at the measured speeds with Table 3a's fitted values, plus
+    normal noise of the likelihood's σ."""
+    from .limits import twin_evidence
+
+    p = settings.posterior
+    sigma = rest_discrepancy(fitted, test.number, settings)
+    clean = twin_evidence(test, settings, fitted["fits"][str(test.number)]["values"])["rest"]
+    rng = np.random.default_rng(p.seed + 300 + test.number)
+    rows = []
+    for j in range(p.twins_trajectory):
+        rests = []
+        for item in clean:
+            x, y = (q + sigma["sigma_xy_m"] * rng.standard_normal() for q in item["position"])
+            h = math.degrees(item["heading"]) + sigma["sigma_heading_deg"] * rng.standard_normal()
+            rests.append((item["vehicle"], (x, y, h)))
+        rows += _twin_rows(test, trajectory_posterior(test, settings, fitted, rests=rests, seed_offset=1000 * (j + 1)), j)
+    return rows
+
+
+def _twin_summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    n = len(rows)
+    return {"vehicles": n, "covered_90": sum(r["inside_90"] for r in rows), "covered_50": sum(r["inside_50"] for r in rows),
+            "coverage_90_pct": 100.0 * sum(r["inside_90"] for r in rows) / n if n else None,
+            "coverage_50_pct": 100.0 * sum(r["inside_50"] for r in rows) / n if n else None,
+            "half_width_90_pct": summary(r["half_width_90_pct"] for r in rows),
+            "median_error_pct": summary(r["median_error_pct"] for r in rows)}
 
 
 # --------------------------------------------------------------------------------------------
@@ -325,6 +398,14 @@ def posterior_table(tests: list[RicsacTest], settings: Settings, fitted: dict[st
     for t in with_velocities:
         say(f"7 posterior, impulse level: {t.id}")
         imp.append(impulse_posterior(t, settings, impulse_discrepancy(at_measured, t.number, in_stat)))
+    twins = []
+    if fitted is not None:  # the full run only: the twins double the table's cost
+        say("7 posterior: synthetic twins (coverage)")
+        for t in trajectory_tests(tests):
+            twins += trajectory_twins(t, settings, fitted)
+    for t in with_velocities if fitted is not None else []:
+        if t.in_statistics:
+            twins += impulse_twins(t, settings, at_measured[t.number], impulse_discrepancy(at_measured, t.number, in_stat))
     point_3b = {(r["test"], r["vehicle"]): r["error_pct"] for r in (blind or {}).get("rows", [])}
     point_4 = {(r["test"], r["vehicle"]): r["engine_error_pct"] for r in (speeds or {}).get("rows", [])}
     rows = []
@@ -343,6 +424,9 @@ def posterior_table(tests: list[RicsacTest], settings: Settings, fitted: dict[st
     pending = None if fitted is not None else (
         "trajectory level not run: it needs Table 3a (fitted), which runs with `crashrecon validate ricsac` "
         "(or CRASHRECON_VALIDATION_FULL=1)")
+    twin_summary = {level: _twin_summary([r for r in twins if r["level"] == level]) for level in ("trajectory", "impulse")}
+    twin_summary["all"] = _twin_summary(twins)
     return {"rows": rows, "trajectory": traj, "impulse": imp, "summary": summ, "trajectory_pending": pending,
+            "twins": {"rows": twins, "summary": twin_summary},
             "fits_at_measured": {str(k): v for k, v in at_measured.items()},
             "seconds": time.perf_counter() - t0}

@@ -785,6 +785,22 @@ def _table7(t: dict[str, Any]) -> str:
     if sh.get("n"):
         out.append(f"Like for like with Virtual CRASH (RICSAC 2 and 6, study A: 5.8 % mean |error|): posterior-median mean "
                    f"|error| {_f(sh['mean_abs'], 1)} % over {sh['n']} vehicles.\n")
+    tw = c.get("twins") or {}
+    trows = []
+    for level in ("trajectory", "impulse", "all"):
+        s = (tw.get("summary") or {}).get(level) or {}
+        if s.get("vehicles"):
+            trows.append([level, f"{s['covered_90']} of {s['vehicles']} ({_f(s['coverage_90_pct'], 0)} %)",
+                          f"{s['covered_50']} of {s['vehicles']} ({_f(s['coverage_50_pct'], 0)} %)",
+                          _f(s["half_width_90_pct"]["mean"], 1), _f(s["median_error_pct"]["mean_abs"], 1)])
+    if trows:
+        out.append("Coverage on synthetic twins (in the style of Davis, SAE 2014-01-0467, whose 90 % intervals caught about "
+                   "90 % of measured speeds), the same settings: each twin's evidence is the model's own at the measured "
+                   "speeds (trajectory: the simulation at Table 3a's fitted values; impulse: the engine's separation state "
+                   "with ε, μ and the point fitted at the measured speeds) plus noise drawn from the likelihood. Where the "
+                   "real tests are covered less often than their twins, the model's error is larger than the likelihood "
+                   "allows for.\n")
+        out.append(_table(["twins", "in 90 %", "in 50 %", "mean 90 % half-width %", "median mean |e| %"], trows))
     disc = []
     for item in c.get("trajectory") or []:
         d = item["discrepancy"]

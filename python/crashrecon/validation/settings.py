@@ -196,6 +196,12 @@ class PosteriorSettings:
     particles_trajectory: int = 400
     particles_impulse: int = 1000
     seed: int = 20261225
+    #: Coverage on synthetic twins (in the style of Davis, SAE 2014-01-0467), the same
+    #: settings as the real tests: per test this many twins whose evidence is the model's own
+    #: at the measured speeds (the fits at the measured speeds: Table 3a fitted, and the
+    #: impulse level's fit of ε, μ and the point) plus noise drawn from the likelihood.
+    twins_trajectory: int = 1
+    twins_impulse: int = 3
 
 
 @dataclass(frozen=True)
