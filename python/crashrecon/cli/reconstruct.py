@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["register"]
 
 #: What `reconstruct` writes into its output folder (replaced as a whole).
-RECONSTRUCTION_OUTPUTS = ("reconstruction.json", "convergence.png", "scene.png", "fitted-case.yaml")
+RECONSTRUCTION_OUTPUTS = ("reconstruction.json", "convergence.png", "scene.png", "fitted-case.yaml", "posterior")
 
 
 def _stdout() -> Console:
@@ -288,8 +288,11 @@ def reconstruct_command(
     threads: Optional[int] = typer.Option(None, "--threads", help="Engine threads (default: all cores)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
     as_json: bool = typer.Option(False, "--json", help="Print reconstruction.json to stdout instead of the tables."),
+    posterior: int = typer.Option(0, "--posterior", min=0, help="Also sample the posterior with this many particles (0: no): the impact speeds' credible intervals and the court section, in <output>/posterior/."),
 ) -> None:
-    """Fit a case's free parameters to its evidence (CMA-ES seeded by COLM, then a polish)."""
+    """Fit a case's free parameters to its evidence (CMA-ES seeded by COLM, then a polish);
+    with ``--posterior N``, also the posterior of the impact speeds (as ``crashrecon
+    uncertainty``), the best fit marked on it."""
     from ..case import load_case
     from ..reconstruct import reconstruct
 
@@ -310,13 +313,36 @@ def reconstruct_command(
     fit = reconstruct(case, seed=seed, max_evals=max_evals, restarts=restarts, extend=extend,
                       polish=None if polish == "none" else polish, use_colm=not no_colm, threads=threads,
                       progress=show)
+    post = prepared = None
+    if posterior:
+        from ..sensitivity.study import load_study, prepare_case
+        from ..sensitivity.uncertainty import run_posterior
+
+        prepared = prepare_case(case, seed=seed, name=case.name or case_path.stem)
+        post = run_posterior(prepared, load_study(None), particles=posterior, seed=seed, threads=threads)
     with atomic_directory(target, RECONSTRUCTION_OUTPUTS) as work:
         paths = fit.write(work)
+        if post is not None:
+            from .. import engine
+            from ..case import case_hash
+            from ..sensitivity.report import write_uncertainty
+            from ..sensitivity.uncertainty import first_impact_speeds
+
+            best = first_impact_speeds(fit.result.impacts, list(post.speeds))
+            written = write_uncertainty(prepared, work / "posterior", post=post, engine_version=engine.version(),
+                                        case_sha256=case_hash(case), marks=dict(zip(post.speeds, best)),
+                                        mark_label="best fit")
+            paths["posterior"] = written["court_md"].parent
     paths = relocated(paths, work, target)
     if as_json:
         sys.stdout.write(Path(paths["result"]).read_text(encoding="utf-8"))
         return
     _print_fit(fit, case)
+    if post is not None:
+        from ..sensitivity.report import speed_sentence
+
+        for r in post.speed_rows(prepared.vehicle_names):
+            _stdout().print(speed_sentence(r))
     _stdout().print("written: " + ", ".join(str(p) for p in paths.values()))
 
 

@@ -24,7 +24,7 @@ __all__ = ["EXIT_REGRESSION", "register"]
 EXIT_REGRESSION = 3
 
 #: What `validate ricsac` writes into its output folder (replaced as a whole).
-VALIDATION_OUTPUTS = ("ricsac.json", "ricsac.md")
+VALIDATION_OUTPUTS = ("ricsac.json", "ricsac.md", "ricsac_posterior.png")
 
 
 def _say(message: str) -> None:

@@ -188,21 +188,24 @@ def histograms_png(outputs: Sequence[Any], *, title: str = "", cols: int = 4, bi
 
 
 def posterior_png(speeds: dict[str, np.ndarray], *, unit: str = "km/h", scale: float = 3.6, level: float = 0.90,
-                  truth: dict[str, float] | None = None) -> bytes:
+                  truth: dict[str, float] | None = None, truth_label: str = "truth", columns: int | None = None) -> bytes:
     """Histogram of each vehicle's posterior impact speed, the median and the credible
-    interval shaded."""
+    interval shaded; ``truth`` (SI) marks a known or claimed value per vehicle, labelled
+    ``truth_label``."""
     n = max(1, len(speeds))
-    fig = Figure(figsize=(5 * n, 3.4))
+    cols = min(n, columns or n)
+    lines = -(-n // cols)
+    fig = Figure(figsize=(5 * cols, 3.4 * lines))
     a = (1 - level) / 2
     for k, (name, v) in enumerate(speeds.items()):
-        ax = fig.add_subplot(1, n, k + 1)
+        ax = fig.add_subplot(lines, cols, k + 1)
         x = v[np.isfinite(v)] * scale
         lo, med, hi = np.quantile(x, [a, 0.5, 1 - a])
         ax.axvspan(lo, hi, color="#f3d9a4", alpha=0.7, label=f"{100 * level:g} % interval")
         ax.hist(x, bins=40, color="#5b7fa6", density=True)
         ax.axvline(med, color="#c0392b", linewidth=1.5, label=f"median {med:.1f}")
         if truth and name in truth:
-            ax.axvline(truth[name] * scale, color="k", linestyle="--", label="truth")
+            ax.axvline(truth[name] * scale, color="k", linestyle="--", label=f"{truth_label} {truth[name] * scale:.1f}")
         ax.set_title(f"{name}: impact speed", fontsize=9)
         ax.set_xlabel(unit, fontsize=8)
         ax.legend(fontsize=7)

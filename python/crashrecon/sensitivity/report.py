@@ -30,6 +30,7 @@ __all__ = [
     "STUDY_B_TOP_TEN",
     "compare_with_study_b",
     "court_section",
+    "speed_sentence",
     "write_csv",
     "write_global",
     "write_oat",
@@ -338,7 +339,7 @@ def _kmh(v: float) -> str:
     return f"{3.6 * v:.1f} km/h ({3.6 * v / 1.609344:.1f} mph)"
 
 
-def _speed_sentence(r: dict[str, Any]) -> str:
+def speed_sentence(r: dict[str, Any]) -> str:
     """One vehicle's impact speed in words; never a NaN (an undefined statistic is said)."""
     if not r["n"]:
         return (f"{r['name']}: the impact speed is undefined: none of the {r['particles']} posterior samples has an "
@@ -401,7 +402,7 @@ def court_section(post: Any, prepared: Any, *, engine_version: str = "?", case_s
     html.append(f"<p>{escape(method)}</p>")
     md.append(method + "\n")
     for r in speeds:
-        text = _speed_sentence(r)
+        text = speed_sentence(r)
         html.append(f"<p><b>{escape(text)}</b></p>")
         md.append(f"**{text}**\n")
     held = _held_fixed_sentence(post.held_fixed)
@@ -491,9 +492,12 @@ def _term_text(t: dict[str, Any], names: Sequence[str]) -> str:
 
 def write_uncertainty(prepared: Any, outdir: str | Path, *, mc: Any = None, post: Any = None,
                       engine_version: str = "?", case_sha256: str = "?", runner_text: str = "local",
-                      calibration: dict[str, Any] | None = None, execution: dict[str, Any] | None = None) -> dict[str, Path]:
+                      calibration: dict[str, Any] | None = None, execution: dict[str, Any] | None = None,
+                      marks: dict[int, float] | None = None, mark_label: str = "claimed") -> dict[str, Path]:
     """Monte Carlo and posterior files: samples and summaries (CSV), histograms, tornado
     charts, the court section (HTML, Markdown), ``uncertainty.json``, ``summary.html``.
+    ``marks``: a value per vehicle index (m/s) drawn on the posterior histogram, labelled
+    ``mark_label`` (a best fit, a claimed or a measured speed).
     ``execution``: the runner's counts (:meth:`.execution.RunStats.to_dict`): chunks
     resumed, failed attempts and reruns, samples per status."""
     from .uncertainty import tornado
@@ -515,7 +519,9 @@ def write_uncertainty(prepared: Any, outdir: str | Path, *, mc: Any = None, post
                                              calibration=calibration)
         paths["court_html"] = write_text_atomic(out / "court_section.html", _page(f"{prepared.name}: impact speeds", court_html))
         paths["court_md"] = write_text_atomic(out / "court_section.md", court_md)
-        speed_png = plots.posterior_png({names[i]: v for i, v in post.speeds.items()})
+        shown = {names[i]: float(v) for i, v in (marks or {}).items() if v is not None and math.isfinite(v)}
+        speed_png = plots.posterior_png({names[i]: v for i, v in post.speeds.items()}, truth=shown or None,
+                                        truth_label=mark_label)
         paths["posterior_png"] = write_bytes_atomic(out / "posterior_speeds.png", speed_png)
         torn = {}
         for i in post.speeds:

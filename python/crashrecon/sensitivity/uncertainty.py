@@ -56,6 +56,7 @@ __all__ = [
     "PosteriorResult",
     "UncertainInput",
     "evidence_terms",
+    "first_impact_speeds",
     "resolve_inputs",
     "run_monte_carlo",
     "run_posterior",
@@ -702,24 +703,30 @@ def _speeds_by_simulation(prepared: PreparedCase, parameters: Sequence[Parameter
             res = engine.simulate(spec)
         except Exception:  # counted by the caller (a row of inf), never read as "no impact"
             return [math.inf] * len(vehicles)
-        speeds = []
-        for i in vehicles:
-            found = math.nan
-            for imp in sorted(res.impacts, key=lambda r: r["time"]):
-                for b in imp["bodies"]:
-                    if int(b["vehicle"]) == i:
-                        found = math.hypot(b["velocity_before"][0], b["velocity_before"][1])
-                        break
-                if math.isfinite(found):
-                    break
-            speeds.append(found)
-        return speeds
+        return first_impact_speeds(res.impacts, vehicles)
 
     with ThreadPoolExecutor(max_workers=threads or None) as pool:
         table = np.array(list(pool.map(one, values)), dtype=float).reshape(len(uniq), len(vehicles))
     broken = np.isinf(table[inverse, 0]) if len(vehicles) else np.zeros(len(theta), dtype=bool)
     table[np.isinf(table)] = np.nan
     return {i: table[inverse, c] for c, i in enumerate(vehicles)}, int(broken.sum())
+
+
+def first_impact_speeds(impacts: Sequence[dict[str, Any]], vehicles: Sequence[int]) -> list[float]:
+    """Each vehicle's speed just before its first impact, m/s (NaN without an impact): the
+    "impact speed" of the posterior."""
+    speeds = []
+    for i in vehicles:
+        found = math.nan
+        for imp in sorted(impacts, key=lambda r: r["time"]):
+            for b in imp["bodies"]:
+                if int(b["vehicle"]) == i:
+                    found = math.hypot(b["velocity_before"][0], b["velocity_before"][1])
+                    break
+            if math.isfinite(found):
+                break
+        speeds.append(found)
+    return speeds
 
 
 def run_posterior(prepared: PreparedCase, study: Study | None = None, *, particles: int = 1000, seed: int = 0,

@@ -89,7 +89,9 @@ def _speed_row(test: RicsacTest, role: str, level: str, samples: np.ndarray, **e
     med = float(np.median(samples))
     out = {"test": test.number, "vehicle": role, "name": test.vehicle(role).name, "level": level,
            "in_statistics": test.in_statistics, "measured": truth, "median": med,
-           "median_error_pct": 100.0 * (med - truth) / truth}
+           "median_error_pct": 100.0 * (med - truth) / truth,
+           # the posterior sample, for the report's figure; not written to the JSON (``report.py``)
+           "_samples": np.asarray(samples, dtype=float)}
     for mass in LEVELS:
         lo, hi = _interval(samples, mass)
         key = f"{round(100 * mass)}"

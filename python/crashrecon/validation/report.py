@@ -12,7 +12,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from ..output.atomic import write_text_atomic
+from ..output.atomic import write_bytes_atomic, write_text_atomic
 from ..output.resultdoc import to_jsonable
 
 __all__ = ["render_markdown", "write_report"]
@@ -981,12 +981,37 @@ def render_markdown(rep: dict[str, Any]) -> str:
     return "\n".join(parts)
 
 
+def _without_samples(node: Any) -> Any:
+    """``node`` without the keys that start with ``_`` (posterior samples kept for figures)."""
+    if isinstance(node, dict):
+        return {k: _without_samples(v) for k, v in node.items() if not (isinstance(k, str) and k.startswith("_"))}
+    if isinstance(node, list):
+        return [_without_samples(v) for v in node]
+    return node
+
+
+def _posterior_png(rep: dict[str, Any]) -> bytes | None:
+    """Table 7's figure: each vehicle's posterior impact speed (trajectory level, then impulse
+    level), the 90 % interval shaded and the measured speed marked."""
+    from ..sensitivity.plots import posterior_png
+
+    rows = [r for r in (rep["tables"].get("posterior") or {}).get("rows", []) if r.get("_samples") is not None]
+    if not rows:
+        return None
+    speeds = {f"RICSAC {r['test']} {r['vehicle']} ({r['level']})": r["_samples"] for r in rows}
+    truth = {f"RICSAC {r['test']} {r['vehicle']} ({r['level']})": r["measured"] for r in rows}
+    return posterior_png(speeds, truth=truth, truth_label="measured", columns=4)
+
+
 def write_report(rep: dict[str, Any], outdir: str | Path) -> dict[str, Path]:
     """Write ``ricsac.json`` and ``ricsac.md`` into ``outdir``; returns role → path."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    doc = to_jsonable(rep)
+    png = _posterior_png(rep)
+    doc = to_jsonable(_without_samples(rep))
     text = json.dumps(doc, indent=1, allow_nan=False, ensure_ascii=False) + "\n"
     paths = {"json": write_text_atomic(outdir / "ricsac.json", text)}
     paths["markdown"] = write_text_atomic(outdir / "ricsac.md", render_markdown(rep))
+    if png is not None:
+        paths["posterior_png"] = write_bytes_atomic(outdir / "ricsac_posterior.png", png)
     return paths
