@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -338,3 +339,32 @@ def test_reconstruct_command(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["reconstruct", str(path), "--polish", "simplex"])
     assert exc.value.code == 2
+
+
+def test_reconstruct_with_posterior_writes_the_court_section_with_the_best_fit_inside_the_posterior(tmp_path, capsys):
+    import csv
+    import json
+
+    from crashrecon.cli import main
+
+    case = Path(__file__).resolve().parents[2] / "examples" / "tbone-90deg-auto.yaml"
+    out = tmp_path / "fit"
+    with pytest.raises(SystemExit) as exc:
+        main(["reconstruct", str(case), "-o", str(out), "--max-evals", "200", "--posterior", "120", "--quiet"])
+    assert exc.value.code in (0, None)
+    text = " ".join(capsys.readouterr().out.split())
+    assert "with 90 % probability between" in text
+    post = out / "posterior"
+    for name in ("court_section.md", "court_section.html", "posterior_speeds.png", "uncertainty.json"):
+        assert (post / name).exists(), name
+    assert "with 90 % probability between" in (post / "court_section.md").read_text(encoding="utf-8")
+    # the best fit is a point of high likelihood: it lies inside the posterior sample's range
+    fit = json.loads((out / "reconstruction.json").read_text(encoding="utf-8"))
+    with (post / "posterior_samples.csv").open(encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    best = {p["path"]: p["value"] for p in fit["parameters"] if p["path"].endswith("initial.speed")}
+    assert len(best) == 2
+    for path, value in best.items():
+        (column,) = [k for k in rows[0] if k.startswith(path)]
+        v = [float(r[column]) for r in rows]
+        assert min(v) < value < max(v), (path, value, min(v), max(v))

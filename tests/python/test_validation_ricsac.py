@@ -1,7 +1,7 @@
 """RICSAC validation in CI: the accuracy may only get better.
 
 Runs ``crashrecon validate ricsac --quick --check docs/validation/ricsac.json`` (Tables 1,
-2, 3a rule, 4, 5; a few seconds) and fails if a tracked blind speed error is more than
+2, 3a rule, 4, 5, 7 at the impulse level; about half a minute) and fails if a tracked blind speed error is more than
 ``TOLERANCE_PP`` worse than in the committed report (issue 7). The optimizer tables (3a
 fitted, 3b blind, 3c speed profile, 3e blind with crush energy, 3f twin profile; about 12 minutes) run with ``CRASHRECON_VALIDATION_FULL=1``, which
 ``scripts/test.sh`` (CI) sets.
@@ -39,8 +39,17 @@ def test_quick_validation_does_not_regress(tmp_path):
     assert result.exit_code == 0, result.output
     rep = json.loads((tmp_path / "ricsac.json").read_text(encoding="utf-8"))
     md = (tmp_path / "ricsac.md").read_text(encoding="utf-8")
-    for heading in ("## Table 1", "## Table 2", "## Table 3", "### 3d", "## Table 4", "## Table 5"):
+    for heading in ("## Table 1", "## Table 2", "## Table 3", "### 3d", "## Table 4", "## Table 5", "## Table 7"):
         assert heading in md
+    # Table 7's impulse level runs in the quick run too: one posterior per moving vehicle with
+    # separation velocities, its interval the one Table 4 shows; the figure marks each truth
+    post = rep["tables"]["posterior"]
+    impulse = [r for r in post["rows"] if r["level"] == "impulse"]
+    assert {(r["test"], r["vehicle"]) for r in impulse} == {(r["test"], r["vehicle"]) for r in rep["tables"]["speeds"]["rows"]}
+    assert all(r["interval_90"][0] <= r["interval_50"][0] <= r["median"] <= r["interval_50"][1] <= r["interval_90"][1]
+               for r in impulse)
+    assert post["trajectory_pending"] and (tmp_path / "ricsac_posterior.png").stat().st_size > 10_000
+    assert "_samples" not in json.dumps(rep)
     # the quick tables are the committed ones (same data files, same engine)
     for key in ("table4_mean_abs_pct", "table4_max_abs_pct", "table3a_rule_mean_abs_range_pct"):
         assert rep["tracked"][key] <= committed["tracked"][key] + TOLERANCE_PP
@@ -73,6 +82,12 @@ def test_full_validation_does_not_regress():
     assert all(r["crush_energy_tolerance"] > 0 and r["impact_energy"] > 0 for r in energy["rows"])
     # Table 3f: the twin profile of every trajectory test; where the objective is smooth (RICSAC 3
     # and 6: one or two impulses) the search recovers the twin's exact fit at the measured speeds
+    # Table 7: every moving vehicle of the trajectory tests has a trajectory-level posterior, and
+    # the synthetic twins of both levels were sampled with the same settings
+    post = rep["tables"]["posterior"]
+    traj = {(r["test"], r["vehicle"]) for r in post["rows"] if r["level"] == "trajectory"}
+    assert traj == {(r["test"], r["vehicle"]) for r in rep["tables"]["blind"]["rows"]}
+    assert {r["level"] for r in post["twins"]["rows"]} == {"trajectory", "impulse"}
     twins = {r["test"]: r for r in rep["tables"]["twin_profile"]["tests"]}
     assert sorted(twins) == [2, 3, 6, 10]
     for n in (3, 6):

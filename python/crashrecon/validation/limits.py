@@ -35,6 +35,12 @@
   quality could tell those speeds apart, even with an exact model; (b) *search* — the twin
   has an exact fit at k = 1 (δ_T = 0), so a twin δ_T at k = 1 well above zero, or a twin
   k_best ≠ 1, is the search failing, not the evidence.
+* **3g — the needle: how wide is the twin's exact fit?** Around each twin's exact
+  parameters (speeds as measured), δ_T of seeded uniform samples in boxes of ± a fraction of
+  every free parameter's search range, and of each parameter alone moved by ± 1 % of its
+  range. Where δ_T rises to several percent within a box of ± 0.5 % the basin of the exact
+  fit is a needle that no search of a few thousand simulations over the whole box can be
+  expected to find (3f's search miss, measured rather than argued).
 """
 
 from __future__ import annotations
@@ -60,7 +66,8 @@ from .trajectory import (
     trajectory_tests,
 )
 
-__all__ = ["coulomb_min_rotation_deg", "runout_table", "speed_profile_table", "twin_evidence", "twin_profile_table"]
+__all__ = ["coulomb_min_rotation_deg", "needle_table", "runout_table", "speed_profile_table", "twin_evidence",
+           "twin_profile_table"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -202,6 +209,53 @@ def twin_profile_table(tests: list[RicsacTest], settings: Settings, fitted: dict
     return {"tests": out_tests, "factors": list(settings.limits.profile_factors),
             "undetermined_mean_pct": float(np.mean([r["undetermined_pct"] for r in stat])) if stat else None,
             "undetermined_max_pct": float(np.max([r["undetermined_pct"] for r in stat])) if stat else None}
+
+
+def needle_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, Any], twin_profile: dict[str, Any] | None = None,
+                 progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Table 3g (module doc): δ_T around each twin's exact fit. ``twin_profile`` (Table 3f)
+    supplies the δ_T its search reached at k = 1, reported beside."""
+    from ..reconstruct import objective_of
+
+    lim, f = settings.limits, settings.forward
+    reached = {r["test"]: r["delta_T_at_one"] for r in (twin_profile or {}).get("tests", [])}
+    out_tests = []
+    for t in trajectory_tests(tests):
+        fit = fitted["fits"].get(t.number) or fitted["fits"].get(str(t.number))
+        if fit is None:
+            continue
+        if progress:
+            progress(f"3g needle: {t.id}")
+        twin = twin_evidence(t, settings, fit["values"])
+        twin.pop("impacts")
+        layout = trajectory_layout(t)
+        spec = _base_spec(t, layout, settings, restitution=f.restitution, friction=f.friction, drag=(0.05, 0.05))
+        obj = objective_of(spec, evidence=twin, free=_free(layout, settings, speeds=False, drag_prior=None),
+                           threads=settings.blind.threads)
+        x0 = np.array([fit["values"][p.path] for p in obj.params])
+        lo = np.array([p.lower for p in obj.params])
+        hi = np.array([p.upper for p in obj.params])
+        rng = np.random.default_rng(lim.needle_seed + t.number)
+        boxes = []
+        for frac in lim.needle_fractions:
+            x = np.clip(x0 + (2.0 * rng.random((lim.needle_samples, len(x0))) - 1.0) * frac * (hi - lo), lo, hi)
+            d = np.asarray(obj.evaluate(x)["delta_T"], dtype=float)
+            boxes.append({"fraction": float(frac), "median_delta_T": float(np.median(d)),
+                          "share_below_threshold": float(np.mean(d < lim.needle_threshold))})
+        oat = []
+        for j, p in enumerate(obj.params):
+            step = lim.needle_oat_fraction * (hi[j] - lo[j])
+            x = np.tile(x0, (2, 1))
+            x[0, j] += step
+            x[1, j] -= step
+            d = np.asarray(obj.evaluate(np.clip(x, lo, hi))["delta_T"], dtype=float)
+            oat.append({"path": p.path, "label": p.label, "max_delta_T": float(np.max(d))})
+        out_tests.append({"test": t.number, "in_statistics": t.in_statistics,
+                          "delta_T_exact": float(obj.evaluate(x0[None, :])["delta_T"][0]),
+                          "search_delta_T_at_one": reached.get(t.number), "boxes": boxes,
+                          "one_at_a_time": sorted(oat, key=lambda r: -r["max_delta_T"])})
+    return {"tests": out_tests, "threshold": lim.needle_threshold, "samples": lim.needle_samples,
+            "oat_fraction": lim.needle_oat_fraction}
 
 
 # --------------------------------------------------------------------------------------------

@@ -419,6 +419,39 @@ def _table3(t: dict[str, Any]) -> str:
     out.append(_table3d(t))
     out.append(_table3e(t))
     out.append(_table3f(t))
+    out.append(_table3g(t))
+    return "\n".join(out)
+
+
+def _table3g(t: dict[str, Any]) -> str:
+    nd = t.get("needle") or {}
+    if not nd or nd.get("pending"):
+        return ""
+    out = ["### 3g — the needle: how wide is each twin's exact fit?\n",
+           f"Around the exact parameters of each 3f twin (speeds as measured): the median δ_T of {nd['samples']} seeded "
+           "uniform samples in a box of ± the given share of every free parameter's search range, and in brackets the "
+           f"share of those samples with δ_T below {_f(100 * nd['threshold'], 0)} %; then the parameter that alone, moved "
+           f"by ± {_f(100 * nd['oat_fraction'], 0)} % of its range, raises δ_T the most. Beside: the δ_T the 3f search "
+           "reached at k = 1.\n"]
+    tests = nd["tests"]
+    fracs = [b["fraction"] for b in tests[0]["boxes"]] if tests else []
+    rows = []
+    for r in tests:
+        top = r["one_at_a_time"][0] if r["one_at_a_time"] else None
+        rows.append([str(r["test"])] + [f"{_f(100 * b['median_delta_T'], 1)} ({_f(100 * b['share_below_threshold'], 0)} %)"
+                                        for b in r["boxes"]]
+                    + [f"{_param_label(top['path'])}: {_f(100 * top['max_delta_T'], 1)}" if top else "–",
+                       _f(100 * r["search_delta_T_at_one"], 1) if r.get("search_delta_T_at_one") is not None else "–"])
+    out.append(_table(["test"] + [f"± {_f(100 * x, 1)} %" for x in fracs]
+                      + [f"largest alone (± {_f(100 * nd['oat_fraction'], 0)} %), δ_T %", "3f search δ_T at k = 1 %"], rows))
+    if tests:
+        worst = max(tests, key=lambda r: r["boxes"][0]["median_delta_T"])
+        best = min(tests, key=lambda r: r["boxes"][0]["median_delta_T"])
+        out.append(f"Within ± {_f(100 * fracs[0], 1)} % of every range the median δ_T is {_f(100 * worst['boxes'][0]['median_delta_T'], 1)} % "
+                   f"on RICSAC {worst['test']} against {_f(100 * best['boxes'][0]['median_delta_T'], 1)} % on RICSAC {best['test']}: "
+                   f"where it is several percent, the exact fit is a needle narrower than {_f(100 * fracs[0], 1)} % of the "
+                   "search range in every parameter at once, and a search of a few thousand simulations over the whole box "
+                   "does not find it (the 3f miss, measured).\n")
     return "\n".join(out)
 
 

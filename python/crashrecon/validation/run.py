@@ -9,7 +9,7 @@ from typing import Any
 
 from .data import RicsacTest, default_directory, load_tests
 from .impulse_tables import consistency_table, impulse_table, speed_table, study_b_table
-from .limits import runout_table, speed_profile_table, twin_profile_table
+from .limits import needle_table, runout_table, speed_profile_table, twin_profile_table
 from .posterior import posterior_table
 from .settings import DEFAULT, Settings
 from .stiffness_table import stiffness_table
@@ -113,6 +113,7 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
         tables["blind"] = blind_table(tests, settings, fitted=fitted, only=blind_only, progress=say)
         tables["speed_profile"] = speed_profile_table(tests, settings, progress=say)
         tables["twin_profile"] = twin_profile_table(tests, settings, fitted, tables["speed_profile"], progress=say)
+        tables["needle"] = needle_table(tests, settings, fitted, tables["twin_profile"], progress=say)
         tables["blind_energy"] = blind_energy_table(tests, settings, fitted, tables["consistency"], blind=tables["blind"],
                                                     progress=say)
     else:
@@ -121,6 +122,7 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
         tables["blind"] = {"pending": why}
         tables["speed_profile"] = {"pending": why}
         tables["twin_profile"] = {"pending": why}
+        tables["needle"] = {"pending": why}
         tables["trajectory_fitted_locks"] = {"pending": why}
         tables["blind_energy"] = {"pending": why}
     say("table 3d: run-out from the measured separation states")

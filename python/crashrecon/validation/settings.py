@@ -154,6 +154,14 @@ class LimitSettings:
     #: another speed factor better than its fit at k = 1 by more than this δ_T (0.5
     #: percentage point; exact ties, as on a flat profile, do not count).
     twin_search_margin: float = 0.005
+    #: 3g (the needle): around each twin's exact fit, ``needle_samples`` seeded uniform
+    #: samples in boxes of ± each fraction of every free parameter's search range (speeds as
+    #: measured), and each parameter alone moved by ± ``needle_oat_fraction`` of its range.
+    needle_fractions: tuple[float, ...] = (0.005, 0.01, 0.025, 0.05, 0.1)
+    needle_samples: int = 200
+    needle_oat_fraction: float = 0.01
+    needle_threshold: float = 0.02
+    needle_seed: int = 20261225
 
 
 @dataclass(frozen=True)
