@@ -135,3 +135,20 @@ def test_table4_sample_first_never_ends_worse_than_the_fixed_starts():
     _, _, fit_both = _fit_speeds(test, layout, vf, (True, True), DEFAULT)
     assert fit_both.cost <= fit_fixed.cost + 1e-9
     assert np.all(np.isfinite(fit_both.x))
+
+
+def test_needle_table_finds_the_exact_fit_of_a_twin_and_its_misfit_grows_with_the_box():
+    """Table 3g on RICSAC 6: δ_T is 0 at the twin's own parameters, and the median δ_T of the
+    samples grows with the box around them (a basin, not noise)."""
+    if not COMMITTED.exists():
+        pytest.skip("docs/validation/ricsac.json not generated yet")
+    from crashrecon.validation.limits import needle_table
+
+    committed = json.loads(COMMITTED.read_text(encoding="utf-8"))
+    settings = dataclasses.replace(DEFAULT, limits=dataclasses.replace(DEFAULT.limits, needle_samples=60))
+    out = needle_table([_tests()[6]], settings, committed["tables"]["trajectory_fitted"])
+    (row,) = out["tests"]
+    assert row["delta_T_exact"] < 1e-9
+    medians = [b["median_delta_T"] for b in row["boxes"]]
+    assert medians == sorted(medians) and medians[-1] > 5 * medians[0] > 0
+    assert len(row["one_at_a_time"]) == 8 and row["one_at_a_time"][0]["max_delta_T"] > 0

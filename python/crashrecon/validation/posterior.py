@@ -62,13 +62,15 @@ from .impulse_tables import separation_state
 from .scenario import Layout, impulse_layout, scenario
 from .settings import Settings
 from .stats import summary
-from .trajectory import _measured_rest_iso, _problem, drag_prior, trajectory_tests
+from .trajectory import _measured_rest_iso, _problem, crush_energy_evidence, drag_prior, parallel_map, trajectory_tests
 
 __all__ = ["fit_at_measured", "impulse_discrepancy", "impulse_posterior", "impulse_twins", "posterior_table",
            "rest_discrepancy", "trajectory_posterior", "trajectory_twins"]
 
 #: Central credible intervals reported (probability mass).
 LEVELS = (0.5, 0.9)
+#: The posteriors of Table 7: rest poses; rest poses and the crush energy; separation state.
+LEVEL_NAMES = ("trajectory", "trajectory+energy", "impulse")
 
 
 def _truncated_normal(mean: float, sd: float, low: float, high: float) -> Distribution:
@@ -171,9 +173,12 @@ def impulse_discrepancy(fits: dict[int, dict[str, Any]], exclude: int, in_statis
 
 def trajectory_posterior(test: RicsacTest, settings: Settings, fitted: dict[str, Any],
                          rests: list[tuple[int, tuple[float, float, float]]] | None = None,
-                         seed_offset: int = 0) -> dict[str, Any]:
+                         seed_offset: int = 0, crush_energy: dict[str, Any] | None = None,
+                         level: str = "trajectory") -> dict[str, Any]:
     """The trajectory-level posterior of one test. ``rests``: (vehicle, (x, y, heading°)) in
-    ISO to use as the evidence instead of the measured free rests (a synthetic twin)."""
+    ISO to use as the evidence instead of the measured free rests (a synthetic twin).
+    ``crush_energy``: :func:`~crashrecon.validation.trajectory.crush_energy_evidence`, the
+    energy the first impulse dissipates compared with it (a normal term, its tolerance as σ)."""
     p, b = settings.posterior, settings.blind
     prior_mean = drag_prior(fitted, test.number)
     layout, spec, _evidence, free = _problem(test, settings, speeds=True, drag_prior=prior_mean)
@@ -219,6 +224,10 @@ def trajectory_posterior(test: RicsacTest, settings: Settings, fitted: dict[str,
             dx, dy = pose[:, i, 0] - mx, pose[:, i, 1] - my
             dh = np.remainder(pose[:, i, 2] - math.radians(mh) + math.pi, 2.0 * math.pi) - math.pi
             ll += -0.5 * ((dx * dx + dy * dy) / s_xy**2 + (dh / s_h) ** 2)
+        if crush_energy is not None:
+            energy = np.asarray(out["energy"])
+            first = energy[:, 0] if energy.shape[1] else np.full(len(theta), np.nan)
+            ll += -0.5 * ((first - crush_energy["energy"]) / crush_energy["tolerance"]) ** 2
         ll = np.where(ok & np.isfinite(ll), ll, -np.inf)
         return ll, np.asarray(out["impact_count"], dtype=float)[:, None]
 
@@ -229,9 +238,9 @@ def trajectory_posterior(test: RicsacTest, settings: Settings, fitted: dict[str,
     for j, path in enumerate(paths):
         if path.endswith(".initial.speed"):
             k = int(path[len("vehicles[")])
-            rows.append(_speed_row(test, ROLES[k], "trajectory", res.theta[:, j]))
+            rows.append(_speed_row(test, ROLES[k], level, res.theta[:, j]))
     return {"test": test.number, "rows": rows, "discrepancy": sigma, "drag_prior_mean": prior_mean,
-            "unused_evidence": unused,
+            "unused_evidence": unused, "crush_energy": crush_energy,
             "priors": [{"path": pa, "label": la, "prior": d.describe()} for pa, la, d in zip(paths, labels, priors)],
             "parameters": {pa: {"median": float(np.median(res.theta[:, j])), "interval_90": _interval(res.theta[:, j], 0.9)}
                            for j, pa in enumerate(paths)},
@@ -381,17 +390,24 @@ def _level_summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 def posterior_table(tests: list[RicsacTest], settings: Settings, fitted: dict[str, Any] | None, *,
                     blind: dict[str, Any] | None = None, speeds: dict[str, Any] | None = None,
+                    blind_energy: dict[str, Any] | None = None, consistency: dict[str, Any] | None = None,
                     progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Table 7 (module doc). ``fitted`` is Table 3a (fitted), which calibrates the trajectory
-    level's misfit and drag prior; ``blind`` and ``speeds`` (Tables 3b and 4) add their point
-    estimates beside the posterior medians. Without ``fitted`` (a quick run) the trajectory
+    level's misfit and drag prior; ``consistency`` (Table 1) the crush-energy evidence of the
+    second trajectory variant; ``blind``, ``blind_energy`` and ``speeds`` (Tables 3b, 3e and
+    4) add their point estimates beside the posterior medians. Without ``fitted`` (a quick run) the trajectory
     level is left out and says so."""
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
-    traj = []
-    for t in trajectory_tests(tests) if fitted is not None else []:
-        say(f"7 posterior, trajectory level: {t.id}")
-        traj.append(trajectory_posterior(t, settings, fitted))
+    traj_tests = trajectory_tests(tests) if fitted is not None else []
+    say("7 posterior, trajectory level: " + ", ".join(t.id for t in traj_tests))
+    # the tests two at a time (each posterior is seeded on its own: the result does not depend
+    # on the count); the second variant adds the crush energy as evidence, as 3e does for 3b
+    traj = parallel_map(lambda t: trajectory_posterior(t, settings, fitted), traj_tests, settings)
+    with_energy = [t for t in traj_tests if consistency is not None and crush_energy_evidence(t, consistency) is not None]
+    traj_energy = parallel_map(lambda t: trajectory_posterior(t, settings, fitted, level="trajectory+energy",
+                                                              crush_energy=crush_energy_evidence(t, consistency)),
+                               with_energy, settings)
     with_velocities = [t for t in tests if t.has_velocities]
     say("7 posterior, impulse level: fits at the measured speeds (model discrepancy)")
     at_measured = {t.number: fit_at_measured(t, settings) for t in with_velocities}
@@ -403,21 +419,23 @@ def posterior_table(tests: list[RicsacTest], settings: Settings, fitted: dict[st
     twins = []
     if fitted is not None:  # the full run only: the twins double the table's cost
         say("7 posterior: synthetic twins (coverage)")
-        for t in trajectory_tests(tests):
-            twins += trajectory_twins(t, settings, fitted)
+        for rows in parallel_map(lambda t: trajectory_twins(t, settings, fitted), traj_tests, settings):
+            twins += rows
     for t in with_velocities if fitted is not None else []:
         if t.in_statistics:
             twins += impulse_twins(t, settings, at_measured[t.number], impulse_discrepancy(at_measured, t.number, in_stat))
     point_3b = {(r["test"], r["vehicle"]): r["error_pct"] for r in (blind or {}).get("rows", [])}
     point_4 = {(r["test"], r["vehicle"]): r["engine_error_pct"] for r in (speeds or {}).get("rows", [])}
     rows = []
-    for level, items, points in (("trajectory", traj, point_3b), ("impulse", imp, point_4)):
+    point_3e = {(r["test"], r["vehicle"]): r["error_pct"] for r in (blind_energy or {}).get("rows", [])}
+    for level, items, points in (("trajectory", traj, point_3b), ("trajectory+energy", traj_energy, point_3e),
+                                 ("impulse", imp, point_4)):
         for item in items:
             for row in item["rows"]:
                 row["point_error_pct"] = points.get((row["test"], row["vehicle"]))
                 rows.append(row)
     summ = {}
-    for level in ("trajectory", "impulse"):
+    for level in LEVEL_NAMES:
         sel = [r for r in rows if r["level"] == level]
         summ[level] = _level_summary(sel)
         summ[level]["point_error_pct"] = summary(r["point_error_pct"] for r in sel if r["in_statistics"])
@@ -428,7 +446,8 @@ def posterior_table(tests: list[RicsacTest], settings: Settings, fitted: dict[st
         "(or CRASHRECON_VALIDATION_FULL=1)")
     twin_summary = {level: _twin_summary([r for r in twins if r["level"] == level]) for level in ("trajectory", "impulse")}
     twin_summary["all"] = _twin_summary(twins)
-    return {"rows": rows, "trajectory": traj, "impulse": imp, "summary": summ, "trajectory_pending": pending,
+    return {"rows": rows, "trajectory": traj, "trajectory_energy": traj_energy, "impulse": imp, "summary": summ,
+            "trajectory_pending": pending,
             "twins": {"rows": twins, "summary": twin_summary},
             "fits_at_measured": {str(k): v for k, v in at_measured.items()},
             "seconds": time.perf_counter() - t0}

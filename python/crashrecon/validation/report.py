@@ -126,7 +126,8 @@ def _headline(rep: dict[str, Any]) -> str:
                    f"{_f(s6['duration_s']['mean'] * 1000.0, 0)} ms on average; residual crush: mean depth off by "
                    f"{_f(s6['crush_mean_pct']['mean_abs'])} % (mean |error|), largest depth by {_f(s6['crush_max_pct']['mean_abs'])} %.")
     s7 = (t.get("posterior") or {}).get("summary") or {}
-    for level, name in (("trajectory", "from the rest poses"), ("impulse", "from the separation velocities")):
+    for level, name in (("trajectory", "from the rest poses"), ("trajectory+energy", "from the rest poses and the crush energy"),
+                        ("impulse", "from the separation velocities")):
         s = s7.get(level) or {}
         if s.get("vehicles"):
             out.append(f"- **Table 7 (posterior, {name})**: the 90 % credible interval contains the measured speed for "
@@ -788,12 +789,14 @@ def _table7(t: dict[str, Any]) -> str:
            "Monte Carlo over the unknowns, priors the same for every test (below), likelihood scaled by the model's own "
            "error measured leave one out. **Trajectory level** (RICSAC 2, 3, 6, 10): speeds, ε, μ, impulse point, "
            "post-impact rolling resistance and steer of each vehicle and the road friction unknown; evidence the rest "
-           "poses; misfit σ from Table 3a (fitted, speeds as measured) on the *other* tests. **Impulse level** (every "
+           "poses; misfit σ from Table 3a (fitted, speeds as measured) on the *other* tests. **trajectory+energy**: the same "
+           "with the energy the first impulse dissipates compared with the CRASH3 crush energy of both vehicles, σ its "
+           "leave-one-out tolerance (as 3e). **Impulse level** (every "
            "test with separation velocities): speeds, ε, μ, impulse point and both pre-impact headings unknown; "
            "evidence the separation velocities and yaw rates; σ = Table 4's data σ × the Birge ratio √(χ²/dof) of "
            "the fits at the measured speeds on the other tests in the statistics. Intervals are central credible "
-           "intervals; 'in 90 %' = the measured speed lies inside. Point = the error of Table 3b (trajectory) or "
-           "Table 4 (impulse) on the same vehicle.\n"]
+           "intervals; 'in 90 %' = the measured speed lies inside. Point = the error of Table 3b (trajectory), 3e "
+           "(trajectory+energy) or Table 4 (impulse) on the same vehicle. Figure: `ricsac_posterior.png`.\n"]
     if c.get("trajectory_pending"):
         out.append(f"*{c['trajectory_pending']}.*\n")
     rows = []
@@ -804,7 +807,7 @@ def _table7(t: dict[str, Any]) -> str:
     out.append(_table(["vehicle", "level", "measured m/s", "median m/s", "50 %", "90 %", "in 90 %", "90 % half-width %",
                        "median error %", "point error %"], rows))
     srows = []
-    for level in ("trajectory", "impulse"):
+    for level in ("trajectory", "trajectory+energy", "impulse"):
         s = c["summary"].get(level) or {}
         if not s.get("vehicles"):
             continue
@@ -839,6 +842,12 @@ def _table7(t: dict[str, Any]) -> str:
         d = item["discrepancy"]
         disc.append([str(item["test"]), "trajectory", f"σ_xy {_f(d['sigma_xy_m'], 2)} m, σ_ψ {_f(d['sigma_heading_deg'], 1)}° "
                      f"(from {d['rests']} rests)", "; ".join(item["unused_evidence"]) or "–",
+                     str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]), _f(item["sampler"]["seconds"], 0)])
+    for item in c.get("trajectory_energy") or []:
+        d, e = item["discrepancy"], item["crush_energy"]
+        disc.append([str(item["test"]), "trajectory+energy", f"σ_xy {_f(d['sigma_xy_m'], 2)} m, σ_ψ {_f(d['sigma_heading_deg'], 1)}°; "
+                     f"crush energy {_f(e['energy'] / 1000.0, 1)} ± {_f(e['tolerance'] / 1000.0, 1)} kJ",
+                     "; ".join(item["unused_evidence"]) or "–",
                      str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]), _f(item["sampler"]["seconds"], 0)])
     for item in c.get("impulse") or []:
         d = item["discrepancy"]

@@ -81,12 +81,13 @@ def tracked_figures(report: dict[str, Any]) -> dict[str, float | None]:
     # Table 7 (issue 18): posterior-median |error| and the share of vehicles whose 90 % interval
     # misses the truth (lower is better, like the others)
     post = report["tables"].get("posterior") or {}
-    for level in ("trajectory", "impulse"):
+    for level in ("trajectory", "trajectory+energy", "impulse"):
         s = (post.get("summary") or {}).get(level) or {}
         med = s.get("median_error_pct") or {}
         has = bool(s.get("vehicles"))
-        out[f"table7_{level}_median_mean_abs_pct"] = med.get("mean_abs") if has else None
-        out[f"table7_{level}_outside_90_pct"] = 100.0 - s["coverage_90_pct"] if has else None
+        key = level.replace("+", "_")
+        out[f"table7_{key}_median_mean_abs_pct"] = med.get("mean_abs") if has else None
+        out[f"table7_{key}_outside_90_pct"] = 100.0 - s["coverage_90_pct"] if has else None
     return out
 
 
@@ -136,7 +137,8 @@ def run_ricsac(settings: Settings = DEFAULT, *, tests: list[RicsacTest] | None =
     say("table 7: posterior blind reconstruction")
     fitted_3a = tables["trajectory_fitted"] if full else None
     tables["posterior"] = posterior_table(tests, settings, fitted_3a, blind=tables["blind"] if full else None,
-                                          speeds=tables["speeds"], progress=say)
+                                          blind_energy=tables["blind_energy"] if full else None,
+                                          consistency=tables["consistency"], speeds=tables["speeds"], progress=say)
     report = {
         "schema": SCHEMA,
         "engine": {"name": "crashrecon", "version": engine.version()},
