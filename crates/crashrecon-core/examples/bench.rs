@@ -293,6 +293,7 @@ fn same_bits(a: &BatchSummary, b: &BatchSummary) -> bool {
         && bits(&a.rest_pose) == bits(&b.rest_pose)
         && bits(&a.rest_time) == bits(&b.rest_time)
         && bits(&a.path_length) == bits(&b.path_length)
+        && bits(&a.final_velocity) == bits(&b.final_velocity)
         && bits(&a.impact_time) == bits(&b.impact_time)
         && bits(&a.delta_v) == bits(&b.delta_v)
         && bits(&a.energy) == bits(&b.energy)

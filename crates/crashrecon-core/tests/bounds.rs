@@ -185,6 +185,9 @@ fn non_finite_batch_values_flag_their_row_naming_the_path() {
     assert_eq!(s.error[2].as_deref(), Some("vehicles[1].initial.speed: must be finite, got inf"));
     assert_eq!(s.error[3].as_deref(), Some("vehicles[0].initial.course: must be finite, got -inf"));
     assert!(s.rest_pose[3 * 2 * 1..].iter().all(|x| x.is_nan()));
+    assert!(s.final_velocity[3 * 2 * 1..].iter().all(|x| x.is_nan()));
+    // the valid row ran to rest: its final velocity is zero
+    assert!(s.final_velocity[..3 * 2].iter().all(|&x| x == 0.0), "{:?}", &s.final_velocity[..6]);
 }
 
 /// A value that is finite, or NaN / +inf / −inf about one time in three.

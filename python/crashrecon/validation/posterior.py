@@ -348,7 +348,9 @@ def trajectory_twins(test: RicsacTest, settings: Settings, fitted: dict[str, Any
 
     p = settings.posterior
     sigma = rest_discrepancy(fitted, test.number, settings)
-    clean = twin_evidence(test, settings, fitted["fits"][str(test.number)]["values"])["rest"]
+    fits = fitted["fits"]
+    fit = fits.get(test.number) or fits.get(str(test.number))  # int keys in a run, str keys once read from JSON
+    clean = twin_evidence(test, settings, fit["values"])["rest"]
     rng = np.random.default_rng(p.seed + 300 + test.number)
     rows = []
     for j in range(p.twins_trajectory):
