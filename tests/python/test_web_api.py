@@ -965,3 +965,13 @@ def test_a_3d_case_is_simulated_with_roll_pitch_heave_and_its_terrain_for_the_pa
     assert max(v["pitch"]) > 0.01  # nose down under the braking
     t = data["result"]["terrain"]
     assert (t["kind"], t["nx"], t["ny"]) == ("grid", 20, 3) and t["h"][12] == 12  # heights in cm
+    # the 3D playback view's data: the body box about the CG and per kept frame the CG height (mm)
+    view = data["result"]["view3d"]
+    (body,) = view["vehicles"]
+    assert body["is3d"] and len(body["z"]) == len(body["roll"]) == len(data["result"]["time"])
+    assert body["z"][-1] == round(1000 * v["heave"][-1]) and body["box"][0] < 0 < body["box"][3]
+    assert view["terrain"]["kind"] == "grid"
+    # and the page can load the view's scripts from the workspace (vendored three.js: no CDN)
+    for name in ("three.min.js", "view3d.js"):
+        status, headers, body_bytes = client.get(f"/static/{name}")
+        assert status == 200 and len(body_bytes) > 1000, name

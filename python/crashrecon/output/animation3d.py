@@ -17,10 +17,12 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["needs_view3d", "terrain_data", "view3d_data", "view3d_html"]
+__all__ = ["SCRIPT_PATHS", "needs_view3d", "terrain_data", "view3d_data", "view3d_html"]
 
 _VENDOR = Path(__file__).resolve().parents[1] / "data" / "vendor" / "three.min.js"
 _SCRIPT = Path(__file__).with_name("view3d.js")
+#: The view's scripts by the name a page loads them with (the web workspace serves them).
+SCRIPT_PATHS = {"three.min.js": _VENDOR, "view3d.js": _SCRIPT}
 
 #: Most terrain nodes per side sent to the page (a finer grid is subsampled).
 MAX_TERRAIN_NODES = 256

@@ -1,18 +1,24 @@
-// The 3D playback view of animation.html (python/crashrecon/output/animation3d.py): the
-// terrain and each vehicle's body box with its pose (x, y, z, heading, pitch, roll) in the
-// world frame (ISO 8855: X east, Y north, Z up). Drag: orbit; wheel: zoom; "follow": the
-// camera keeps the first vehicle in view. The 2D page calls window.crashreconView3d(t).
+// The 3D playback view of animation.html (python/crashrecon/output/animation3d.py) and of
+// the web workspace: the terrain and each vehicle's body box with its pose (x, y, z,
+// heading, pitch, roll) in the world frame (ISO 8855: X east, Y north, Z up). Drag: orbit;
+// wheel: zoom; "follow": the camera keeps the first vehicle in view.
+//
+// window.crashreconMount3d(host, D, follow) draws into the element `host` the data `D`:
+// D.t (s), D.vehicles[i].frames {x, y (mm), h (1e-4 rad)} and .color, D.view3d (from
+// animation3d.view3d_data); `follow` an optional checkbox. It returns a controller with
+// render(t), poses() and dispose(), or null (with a message in `host`) when the view
+// cannot be drawn. animation.html mounts itself: window.crashreconView3d(t).
 (function () {
   "use strict";
-  var host = document.getElementById("stage3d");
-  var D = JSON.parse(document.getElementById("crashrecon-data").textContent);
+
+function mount(host, D, follow) {
   var V = D.view3d;
-  if (!host || !V) return;
-  if (!window.THREE) { host.textContent = "3D view unavailable (three.js did not load)."; return; }
+  if (!host || !V) return null;
+  if (!window.THREE) { host.textContent = "3D view unavailable (three.js did not load)."; return null; }
   var THREE = window.THREE;
   var renderer;
   try { renderer = new THREE.WebGLRenderer({ antialias: true }); }
-  catch (e) { host.textContent = "3D view unavailable: this browser has no WebGL."; return; }
+  catch (e) { host.textContent = "3D view unavailable: this browser has no WebGL."; return null; }
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   host.appendChild(renderer.domElement);
   var scene = new THREE.Scene();
@@ -81,7 +87,6 @@
   }
 
   // camera: orbit about a target
-  var follow = document.getElementById("follow3d");
   var orbit = { az: -2.2, el: 0.45, dist: follow && follow.checked ? 22 : Math.max(span * 0.9, 15) };
   var target = new THREE.Vector3(cx, cy, 0);
   function placeCamera() {
@@ -124,12 +129,35 @@
   renderer.domElement.addEventListener("pointerup", function () { drag = null; });
   renderer.domElement.addEventListener("wheel", function (ev) { ev.preventDefault();
     orbit.dist = Math.min(Math.max(orbit.dist * Math.exp(ev.deltaY * 0.001), 2), 2000); render(); }, { passive: false });
-  if (follow) follow.addEventListener("change", function () { if (!follow.checked) target.set(cx, cy, 0); render(); });
+  function onFollow() { if (!follow.checked) target.set(cx, cy, 0); render(); }
+  if (follow) follow.addEventListener("change", onFollow);
   window.addEventListener("resize", resize);
-  window.crashreconView3d = render;
-  // the drawn poses [x, y, z, roll, pitch, heading] per vehicle (for checks of the page)
-  window.crashreconView3d.poses = function () {
-    return cars.map(function (c) { return [c.g.position.x, c.g.position.y, c.g.position.z, c.g.rotation.x, c.g.rotation.y, c.g.rotation.z]; });
-  };
   resize();
+  return {
+    render: render,
+    resize: resize,
+    // the drawn poses [x, y, z, roll, pitch, heading] per vehicle (for checks of the page)
+    poses: function () {
+      return cars.map(function (c) { return [c.g.position.x, c.g.position.y, c.g.position.z, c.g.rotation.x, c.g.rotation.y, c.g.rotation.z]; });
+    },
+    dispose: function () {
+      window.removeEventListener("resize", resize);
+      if (follow) follow.removeEventListener("change", onFollow);
+      renderer.dispose();
+      if (renderer.domElement.parentNode) renderer.domElement.parentNode.removeChild(renderer.domElement);
+    },
+  };
+}
+
+  window.crashreconMount3d = mount;
+  // animation.html: its own data and host
+  var host = document.getElementById("stage3d");
+  var data = document.getElementById("crashrecon-data");
+  if (host && data) {
+    var view = mount(host, JSON.parse(data.textContent), document.getElementById("follow3d"));
+    if (view) {
+      window.crashreconView3d = view.render;
+      window.crashreconView3d.poses = view.poses;
+    }
+  }
 })();

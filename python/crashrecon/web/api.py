@@ -1168,3 +1168,11 @@ class Api:
 def static_root() -> Path:
     """The folder of the page's files."""
     return Path(__file__).with_name("static")
+
+
+def shared_scripts() -> dict[str, Path]:
+    """Page files kept beside the HTML outputs and served to the workspace too: the vendored
+    three.js and the 3D view (``output/view3d.js``), by the name the page loads them with."""
+    from ..output.animation3d import SCRIPT_PATHS
+
+    return dict(SCRIPT_PATHS)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ..output.animation3d import terrain_data
+from ..output.animation3d import needs_view3d, terrain_data, view3d_data
 from ..output.resultdoc import describe_event, to_jsonable
 
 __all__ = ["MAX_SAMPLES", "compact_result"]
@@ -192,4 +192,6 @@ def compact_result(case: Any, spec: dict[str, Any], result: Any, evidence: dict[
         })),
         # the ground under 3D vehicles, drawn shaded under the scene
         **({"terrain": terrain_data(spec)} if (spec.get("terrain") or {}).get("grid") else {}),
+        # the 3D playback view's data (the same as animation.html's) for a 3D vehicle or a terrain
+        **({"view3d": view3d_data(spec, result, keep, True)} if has_history and needs_view3d(spec) else {}),
     }

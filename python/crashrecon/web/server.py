@@ -36,7 +36,7 @@ from typing import Any, Callable
 from urllib.parse import parse_qs, unquote, urlsplit
 
 from ..errors import Problem, format_path
-from .api import LIMITS, Api, ApiError, ClientGone, Reply, static_root
+from .api import LIMITS, Api, ApiError, ClientGone, Reply, shared_scripts, static_root
 from .workspace import Workspace
 
 __all__ = ["WebServer", "make_server"]
@@ -127,7 +127,9 @@ class WebServer(ThreadingHTTPServer):
         self.routes = _route_table(api)
         self.static_dir = static_root()
         # a fixed set of page files, read at start: nothing else is served from disk here
-        self.static_files = {p.name for p in self.static_dir.iterdir() if p.is_file() and not p.name.startswith(".")}
+        self.static_files = {p.name: p for p in self.static_dir.iterdir() if p.is_file() and not p.name.startswith(".")}
+        # the 3D view's scripts, shared with animation.html (vendored three.js: no CDN)
+        self.static_files.update(shared_scripts())
         self.openapi_text = (Path(__file__).with_name("openapi.json")).read_bytes()
         port = self.server_address[1]
         self.check_host = not _is_wildcard(host)
@@ -441,7 +443,7 @@ class _Handler(BaseHTTPRequestHandler):
     def _static(self, name: str) -> None:
         if name not in self.server.static_files:
             raise ApiError(404, "not_found", f"no file {name[:80]!r}")
-        target = self.server.static_dir / name
+        target = self.server.static_files[name]
         ctype = _STATIC_TYPES.get(target.suffix.lower()) or mimetypes.guess_type(name)[0] or "application/octet-stream"
         self._send(200, target.read_bytes(), ctype, {"Cache-Control": "no-cache"})
 

@@ -3,7 +3,7 @@
 // the whole raw case plus the edits to apply, and the answer carries the edited case back,
 // so undo is an older copy and the file written on save is exactly what was simulated.
 
-import { View, buildScene, renderCanvas, renderSvg, hitTest, wheelMarks, sceneBounds, stateAt, axisRectangle, groupImpacts, ARROW_SECONDS } from "./scene.js";
+import { View, buildScene, renderCanvas, renderSvg, hitTest, wheelMarks, sceneBounds, stateAt, axisRectangle, groupImpacts, ARROW_SECONDS, vehicleColor } from "./scene.js";
 import { Panel, h, rawAt } from "./panel.js";
 import { drawPlots } from "./plots.js";
 import { Analyses } from "./analyses.js";
@@ -42,6 +42,21 @@ function download(name, blob) {
 
 // the comment block (and blank lines) a case file starts with, as the server's
 // casefile.leading_comments reads it
+// load a classic script once (the 3D view's: they set window globals)
+const scripts = new Map();
+function loadScript(src) {
+  if (!scripts.has(src)) {
+    scripts.set(src, new Promise((resolve, reject) => {
+      const el = document.createElement("script");
+      el.src = src;
+      el.onload = () => resolve();
+      el.onerror = () => { scripts.delete(src); reject(new Error(`cannot load ${src}`)); };
+      document.head.append(el);
+    }));
+  }
+  return scripts.get(src);
+}
+
 export function leadingComments(text) {
   const lines = [];
   for (const line of String(text || "").split(/\r?\n/)) {
@@ -295,6 +310,62 @@ class App {
     this.prims = prims;
     this.handles = handles;
     this.renderCount = (this.renderCount || 0) + 1;
+    this.update3d();
+  }
+
+  // ----------------------------------------------------------------------------------
+  // 3D playback view (cases with a 3D vehicle or a terrain): the view of animation.html,
+  // output/view3d.js with the vendored three.js, loaded on first use
+  // ----------------------------------------------------------------------------------
+
+  update3d() {
+    const r = this.state.result;
+    const has = !!(r && r.view3d);
+    $("btn-3d").hidden = !has;
+    if (!has && this.state.show3d) this.toggle3d(false);
+    if (!this.state.show3d) return;
+    if (this.view3d && this.view3dFor !== r) this.unmount3d();
+    if (!this.view3d && !this.mounting3d) { this.mount3d(); return; }
+    if (this.view3d) this.view3d.render(this.state.time);
+  }
+
+  async toggle3d(on = !this.state.show3d) {
+    this.state.show3d = on;
+    $("view3d").hidden = !on;
+    $("btn-3d").classList.toggle("active", on);
+    if (!on) { this.unmount3d(); return; }
+    await this.mount3d();
+  }
+
+  async mount3d() {
+    const r = this.state.result;
+    if (!r || !r.view3d) return;
+    this.mounting3d = true;
+    try {
+      await loadScript("/static/three.min.js");
+      await loadScript("/static/view3d.js");
+    } finally {
+      this.mounting3d = false;
+    }
+    if (!this.state.show3d || this.state.result !== r) return;
+    this.unmount3d();
+    const data = {
+      t: r.time,
+      view3d: r.view3d,
+      vehicles: r.vehicles.map((v, i) => ({
+        color: vehicleColor(i),
+        frames: { x: (v.x || []).map((a) => a * 1000), y: (v.y || []).map((a) => a * 1000), h: (v.psi || []).map((a) => a * 1e4) },
+      })),
+    };
+    this.view3d = window.crashreconMount3d($("view3d-stage"), data, $("follow3d"));
+    this.view3dFor = r;
+    if (this.view3d) this.view3d.render(this.state.time);
+  }
+
+  unmount3d() {
+    if (this.view3d) this.view3d.dispose();
+    this.view3d = null;
+    this.view3dFor = null;
   }
 
   resize() {
@@ -1350,6 +1421,7 @@ class App {
     $("btn-fit-apply").onclick = () => this.applyFit();
     $("btn-fit-discard").onclick = () => this.discardFit();
     $("btn-play").onclick = () => this.togglePlay();
+    $("btn-3d").onclick = () => this.toggle3d();
     $("time-slider").oninput = (e) => this.setTime(Number(e.target.value));
     $("play-speed").onchange = (e) => { this.state.playSpeed = Number(e.target.value); };
     $("outline-every").onchange = (e) => { this.state.outlineEvery = Number(e.target.value); this.renderNow(); };
