@@ -15,7 +15,7 @@
 //!   F < 0:  drive 0,   brake factor k_b = −F / (μ W), clamped to [0, 1]
 //!
 //! with g_x the grade's gravity along the heading, W = m g cos θ the weight normal to the
-//! road, f_r the rolling resistance and μ the road friction under the CG (times the mean
+//! road (for a 3D vehicle on a terrain grid: the grid's slope under the CG, `step::inputs`), f_r the rolling resistance and μ the road friction under the CG (times the mean
 //! friction scale of the wheels). The brake factor is the fraction of the available
 //! friction every wheel is asked for (the linear and TMeasy tires' `brake` input), so a
 //! demand beyond the road's friction saturates at k_b = 1: a wheel locks unless the vehicle

@@ -26,6 +26,7 @@ use crate::state::{State, VehicleState};
 use crate::tire::tmeasy::{self, SpinDrive, TmEasyInput};
 use crate::tire::{self, TireForce, TireInput, TireModel};
 use crate::spec::SequenceAxis;
+use crate::terrain::Terrain;
 use crate::vehicle3d::{self, Work3d};
 use crate::G;
 
@@ -96,6 +97,15 @@ pub fn inputs(model: &Model, state: &State, ws: &mut Workspace) {
         if let Some(follower) = veh.inputs.follow_speed.as_ref().filter(|_| !vs.impacted) {
             let mean_scale = veh.wheels.iter().map(|wh| wh.friction_scale).sum::<f64>() / 4.0;
             let mu = if model.road.zones.is_empty() { model.road.mu } else { model.road.mu_at(vs.position_w) };
+            // the ground's slope under the CG: the road plane, or for a 3D vehicle on a terrain
+            // grid the grid's normal there (in-plane gravity G (n_x, n_y), weight m G n_z)
+            let (gravity_w, grade_cos) = match (&model.terrain, &veh.body3d) {
+                (Terrain::Grid(_), Some(_)) => {
+                    let n = model.terrain.at(vs.position_w.x, vs.position_w.y).normal;
+                    (Vec2::new(G * n.x, G * n.y), n.z)
+                }
+                _ => (model.road.gravity_w, model.road.grade_cos),
+            };
             let c = follower.command(&FollowInput {
                 x: match veh.inputs.over {
                     SequenceAxis::Time => state.time,
@@ -104,8 +114,8 @@ pub fn inputs(model: &Model, state: &State, ws: &mut Workspace) {
                 over: veh.inputs.over,
                 forward_speed_mps: vs.velocity_b(w.sin, w.cos).x,
                 mass_kg: veh.mass,
-                grade_accel_mps2: driver::along_heading(model.road.gravity_w, w.sin, w.cos),
-                weight_n: veh.mass * G * model.road.grade_cos,
+                grade_accel_mps2: driver::along_heading(gravity_w, w.sin, w.cos),
+                weight_n: veh.mass * G * grade_cos,
                 mu: mu * mean_scale,
                 rolling_resistance: veh.rolling_resistance,
             });

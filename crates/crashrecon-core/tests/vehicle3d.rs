@@ -394,3 +394,29 @@ fn two_3d_cars_in_a_t_bone_exchange_horizontal_momentum_and_come_to_rest() {
     assert!(checked, "no impact");
     assert_eq!(sim.status(), Some(Status::AtRest));
 }
+
+#[test]
+fn a_speed_following_3d_car_holds_its_speed_up_a_terrain_slope_as_on_the_same_road_grade() {
+    // a 6 % climb along +X, once as the road grade and once as a terrain grid: the driver's
+    // feed-forward reads the ground's slope under the CG in both, so the speeds agree and the
+    // car holds its target on the climb
+    let theta = (0.06f64).atan();
+    let follow = json!({"follow_speed": {"target": {"at": [0.0], "value": [15.0]}, "time_constant": 0.5}});
+    let mut graded = scenario(car3d(15.0, 0.55, 1.5, 30_000.0, 3000.0), 0.9);
+    graded["vehicles"][0]["inputs"] = follow.clone();
+    graded["road"]["grade"] = json!({"angle": theta, "downhill_direction": std::f64::consts::PI});
+    graded["options"]["t_max"] = json!(4.0);
+    let mut gridded = scenario(car3d(15.0, 0.55, 1.5, 30_000.0, 3000.0), 0.9);
+    gridded["vehicles"][0]["inputs"] = follow;
+    let heights: Vec<f64> = (0..=20).map(|k| 0.06 * (-20.0 + 5.0 * k as f64)).collect();
+    gridded["terrain"] = terrain_x(-20.0, 5.0, &heights);
+    gridded["options"]["t_max"] = json!(4.0);
+    let speed = |r: &SimResult| {
+        let v = r.vehicles[0].final_velocity;
+        v[0].hypot(v[1])
+    };
+    let (a, b) = (run(graded), run(gridded));
+    assert!((speed(&a) - 15.0).abs() < 0.1, "on the road grade: {} m/s", speed(&a));
+    assert!((speed(&b) - 15.0).abs() < 0.1, "on the terrain slope: {} m/s", speed(&b));
+    assert!((speed(&a) - speed(&b)).abs() < 0.05, "{} vs {} m/s", speed(&a), speed(&b));
+}
