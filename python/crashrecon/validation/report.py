@@ -780,6 +780,23 @@ def _interval_cell(iv: list[float] | None) -> str:
     return "–" if not iv else f"[{_f(iv[0], 2)}, {_f(iv[1], 2)}]"
 
 
+def _twin_coverage_sentence(summ: dict[str, Any]) -> str:
+    """What the twins say about the calibration of each level, from their numbers."""
+    parts = []
+    for level in ("trajectory", "impulse"):
+        s = summ.get(level) or {}
+        if not s.get("vehicles"):
+            continue
+        n, k = s["vehicles"], s["covered_90"]
+        # below 90 % by more than the binomial spread of n twins (two standard deviations)
+        low = k / n < 0.9 - 2.0 * math.sqrt(0.9 * 0.1 / n)
+        parts.append(f"at the {level} level the twins' 90 % intervals cover {k} of {n}"
+                     + (": fewer than a calibrated posterior would (more than two binomial standard deviations below 90 %), "
+                        "although the model is exact there, so the sampler or the priors, not only the model, limit this "
+                        "level's intervals" if low else ", as a calibrated posterior would"))
+    return ("On the synthetic twins " + "; ".join(parts) + ".") if parts else ""
+
+
 def _table7(t: dict[str, Any]) -> str:
     c = t.get("posterior")
     if not c:
@@ -837,6 +854,7 @@ def _table7(t: dict[str, Any]) -> str:
                    "real tests are covered less often than their twins, the model's error is larger than the likelihood "
                    "allows for.\n")
         out.append(_table(["twins", "in 90 %", "in 50 %", "mean 90 % half-width %", "median mean |e| %"], trows))
+        out.append(_twin_coverage_sentence(tw.get("summary") or {}) + "\n")
     disc = []
     for item in c.get("trajectory") or []:
         d = item["discrepancy"]
