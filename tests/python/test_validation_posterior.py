@@ -101,7 +101,9 @@ def test_impulse_posterior_is_reproducible_from_its_seed():
     birge = {"birge_ratio": 2.0, "chi2": 0.0, "dof": 0}
     a = P.impulse_posterior(test, settings, birge)["rows"]
     b = P.impulse_posterior(test, settings, birge)["rows"]
-    assert a == b
+    for ra, rb in zip(a, b, strict=True):
+        assert np.array_equal(ra.pop("_samples"), rb.pop("_samples"))
+        assert ra == rb
 
 
 def test_trajectory_posterior_of_a_twin_contains_the_true_speeds():

@@ -49,7 +49,7 @@ def test_quick_validation_does_not_regress(tmp_path):
     assert all(r["interval_90"][0] <= r["interval_50"][0] <= r["median"] <= r["interval_50"][1] <= r["interval_90"][1]
                for r in impulse)
     assert post["trajectory_pending"] and (tmp_path / "ricsac_posterior.png").stat().st_size > 10_000
-    assert "_samples" not in json.dumps(rep)
+    assert '"_samples"' not in json.dumps(rep)  # the posterior samples feed the figure only
     # the quick tables are the committed ones (same data files, same engine)
     for key in ("table4_mean_abs_pct", "table4_max_abs_pct", "table3a_rule_mean_abs_range_pct"):
         assert rep["tracked"][key] <= committed["tracked"][key] + TOLERANCE_PP
