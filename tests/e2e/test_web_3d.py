@@ -23,13 +23,19 @@ def server(tmp_path_factory):
         yield url
 
 
-def test_the_workspace_shades_the_terrain_and_labels_roll_and_pitch(browser, server, artifacts):
+def _opened(browser, server):
+    """A page with the 3D example open and simulated, and the list its page errors go to."""
     context = browser.new_context(viewport={"width": 1400, "height": 900})
     page = context.new_page()
     errors: list[str] = []
     page.on("pageerror", lambda e: errors.append(str(e)))
     page.goto(server + "?case=run-off-road.yaml")
     page.wait_for_function("() => window.crashrecon && window.crashrecon.state.result !== null", timeout=30000)
+    return context, page, errors
+
+
+def test_the_workspace_shades_the_terrain_and_labels_roll_and_pitch(browser, server, artifacts):
+    context, page, errors = _opened(browser, server)
     result = page.evaluate("() => ({terrain: window.crashrecon.state.result.terrain.kind,"
                            " nx: window.crashrecon.state.result.terrain.nx,"
                            " roll: window.crashrecon.state.result.vehicles[0].roll.length,"
@@ -52,12 +58,7 @@ def test_the_workspace_shades_the_terrain_and_labels_roll_and_pitch(browser, ser
 def test_the_workspace_3d_view_draws_the_body_at_its_simulated_roll_and_pitch(browser, server, artifacts):
     """The 3D button opens the playback view of animation.html over the scene; at a playback
     time the drawn body has the CG position, roll, pitch and heading the result gives."""
-    context = browser.new_context(viewport={"width": 1400, "height": 900})
-    page = context.new_page()
-    errors: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.goto(server + "?case=run-off-road.yaml")
-    page.wait_for_function("() => window.crashrecon && window.crashrecon.state.result !== null", timeout=30000)
+    context, page, errors = _opened(browser, server)
     assert page.locator("#btn-3d").is_visible()
     page.click("#btn-3d")
     page.wait_for_function("() => window.crashrecon.view3d && window.crashrecon.view3d.poses().length > 0", timeout=30000)
@@ -75,7 +76,7 @@ def test_the_workspace_3d_view_draws_the_body_at_its_simulated_roll_and_pitch(br
     context.close()
     assert not errors, errors
     assert hidden
-    x, y, z, roll, pitch, heading = drawn[0]
+    x, y, _z, roll, pitch, heading = drawn[0]
     # between two kept frames the view interpolates: within one frame's change of the values
     assert x == pytest.approx(want[0], abs=0.5) and y == pytest.approx(want[1], abs=0.5)
     assert roll == pytest.approx(want[2], abs=0.02) and pitch == pytest.approx(want[3], abs=0.02)

@@ -856,22 +856,21 @@ def _table7(t: dict[str, Any]) -> str:
         out.append(_table(["twins", "in 90 %", "in 50 %", "mean 90 % half-width %", "median mean |e| %"], trows))
         out.append(_twin_coverage_sentence(tw.get("summary") or {}) + "\n")
     disc = []
-    for item in c.get("trajectory") or []:
-        d = item["discrepancy"]
-        disc.append([str(item["test"]), "trajectory", f"σ_xy {_f(d['sigma_xy_m'], 2)} m, σ_ψ {_f(d['sigma_heading_deg'], 1)}° "
-                     f"(from {d['rests']} rests)", "; ".join(item["unused_evidence"]) or "–",
-                     str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]), _f(item["sampler"]["seconds"], 0)])
-    for item in c.get("trajectory_energy") or []:
-        d, e = item["discrepancy"], item["crush_energy"]
-        disc.append([str(item["test"]), "trajectory+energy", f"σ_xy {_f(d['sigma_xy_m'], 2)} m, σ_ψ {_f(d['sigma_heading_deg'], 1)}°; "
-                     f"crush energy {_f(e['energy'] / 1000.0, 1)} ± {_f(e['tolerance'] / 1000.0, 1)} kJ",
-                     "; ".join(item["unused_evidence"]) or "–",
-                     str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]), _f(item["sampler"]["seconds"], 0)])
+
+    def sampler(item: dict[str, Any]) -> list[str]:
+        return [str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]), _f(item["sampler"]["seconds"], 0)]
+
+    for level, key in (("trajectory", "trajectory"), ("trajectory+energy", "trajectory_energy")):
+        for item in c.get(key) or []:
+            d, e = item["discrepancy"], item.get("crush_energy")
+            scale = f"σ_xy {_f(d['sigma_xy_m'], 2)} m, σ_ψ {_f(d['sigma_heading_deg'], 1)}°"
+            scale += (f"; crush energy {_f(e['energy'] / 1000.0, 1)} ± {_f(e['tolerance'] / 1000.0, 1)} kJ" if e
+                      else f" (from {d['rests']} rests)")
+            disc.append([str(item["test"]), level, scale, "; ".join(item["unused_evidence"]) or "–"] + sampler(item))
     for item in c.get("impulse") or []:
         d = item["discrepancy"]
         disc.append([str(item["test"]), "impulse", f"Birge ratio {_f(d['birge_ratio'], 2)} (χ² {_f(d['chi2'], 1)} / "
-                     f"{d['dof']} dof)", "–", str(item["sampler"]["simulations"]), str(item["sampler"]["stages"]),
-                     _f(item["sampler"]["seconds"], 0)])
+                     f"{d['dof']} dof)", "–"] + sampler(item))
     out.append(_table(["test", "level", "likelihood scale (leave one out)", "evidence not used", "simulations", "stages",
                        "seconds"], disc))
     priors = []
